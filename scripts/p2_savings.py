@@ -91,8 +91,9 @@ def transmission(r):
     return gearbox(r)[0]
 
 
-def ratings(r, arch, converter=False):
-    """validate_map.c hev_val_ratings_from_row() as `vehicles new` ratings."""
+def ratings(r, arch, converter=False, cold_gearbox=False):
+    """validate_map.c hev_val_ratings_from_row() as `vehicles new` ratings; converter and
+    cold_gearbox (ratings.cold_gearbox on a stepped gearbox) are trials, not validate's."""
     drive = r['drive']
     axle = 'rear' if 'Rear' in drive else 'all' if ('All' in drive or '4-Wheel' in drive) \
         else 'front'
@@ -120,6 +121,8 @@ def ratings(r, arch, converter=False):
             s['motor_axle'] = 'rear'
         if converter and gearbox(r)[1] and is_p2(r):
             s['torque_converter'] = 'true'  # not validate's (p2_trial.py --converter)
+        if cold_gearbox and s['transmission'] in ('at', 'dct', 'manual'):
+            s['cold_gearbox'] = 'true'  # not validate's (p2_trial.py --cold-gearbox)
         if r.get('battery_kWh'):
             s['battery_kWh'] = r['battery_kWh']
         elif r['powertrain'] == 'PHEV':

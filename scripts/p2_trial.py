@@ -21,7 +21,7 @@ limits the overrides to the P2 rows of one class (a plug-in rule: PHEV);
 --exclude ID... also prints each class without those configurations; --rows
 prints the re-simulated rows.
 
-usage: python3 scripts/p2_trial.py [--hevsim build/hevsim] [--class HEV,PHEV] [--converter]
+usage: python3 scripts/p2_trial.py [--hevsim build/hevsim] [--class HEV,PHEV] [--converter] [--cold-gearbox]
          [--set KEY=VALUE ...] [--ratings KEY=VALUE ...] [--exclude ID ...] [--rows]
 About 6 s (2 processes). docs/validation.md (Hybrids) cites its output.
 """
@@ -41,12 +41,12 @@ from p2_savings import run
 GAL_L_PER_100KM = 235.214583  # L/100 km x mpg
 
 
-def simulate(hevsim, tmp, rid, row, cycles, sets, given, converter=False):
+def simulate(hevsim, tmp, rid, row, cycles, sets, given, converter=False, cold_gearbox=False):
     """{cycle: L/100 km as validate compares it, 'penalty': FTP75 cold-start penalty}."""
     path = os.path.join(tmp, rid + '.yaml')
     with open(path, 'w') as f:
         f.write(run([hevsim, 'vehicles', 'new', 'parallel', '-q'] +
-                    p2_savings.ratings(row, 'parallel', converter) +
+                    p2_savings.ratings(row, 'parallel', converter, cold_gearbox) +
                     [x for g in given for x in ('--set', 'ratings.' + g)]))
     extra = [x for s in sets for x in ('--set', s)]
     out = {}
@@ -107,6 +107,9 @@ def main():
     ap.add_argument('--converter', action='store_true',
                     help='ratings.torque_converter true on the rows whose automatic keeps its '
                     'converter behind the motor (p2_savings.gearbox: VW group 3.0 L hybrids)')
+    ap.add_argument('--cold-gearbox', action='store_true',
+                    help='ratings.cold_gearbox true on the rows with a stepped gearbox (the cold '
+                    'transmission of conventional cars; off in validate)')
     ap.add_argument('--exclude', nargs='+', default=[])
     ap.add_argument('--rows', action='store_true')
     a = ap.parse_args()
@@ -121,7 +124,7 @@ def main():
             and r['powertrain'] in a.classes.split(',')]
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(2) as ex:
         res = dict(ex.map(lambda i: simulate(a.hevsim, tmp, i, vehicles[i], cycles[i], a.sets,
-                                             a.ratings, a.converter), todo))
+                                             a.ratings, a.converter, a.cold_gearbox), todo))
     rows = []
     for x in base:
         y = dict(x)
@@ -130,14 +133,15 @@ def main():
             y['error'] = y['simulated'] / y['measured'] - 1
             if x['cycle'] == 'FTP75':
                 y['cold_start_penalty'] = res[x['id']]['penalty']
-            if not (a.sets or a.ratings or a.converter) and abs(y['simulated'] / x['simulated'] - 1) > 1e-6:
+            if not (a.sets or a.ratings or a.converter or a.cold_gearbox) and abs(y['simulated'] / x['simulated'] - 1) > 1e-6:
                 sys.exit('p2_trial: %s %s: %.6g here, %.6g in validate: the ratings mapping no '
                          'longer matches validate_map.c' % (x['id'], x['cycle'], y['simulated'],
                                                              x['simulated']))
         rows.append(y)
     ids = sorted({x['id'] for x in rows if x['powertrain'] in ('HEV', 'PHEV')})
     given = ['--set ' + x for x in a.sets] + ['--ratings ' + x for x in a.ratings] + \
-        (['--converter'] if a.converter else [])
+        (['--converter'] if a.converter else []) + \
+        (['--cold-gearbox'] if a.cold_gearbox else [])
     print('%d P2 rows re-simulated (%s), %s' % (len(res), a.classes,
                                                ' '.join(given) if given else 'as validate'))
     print('median |error| / mean signed error, %:')

@@ -37,6 +37,8 @@ refused "gearbox.tc_stall_at_stop on a P2 parallel hybrid (its engine stops at r
 refused "gearbox.torque_converter on a power split (no converter model)" "gearbox.torque_converter" 2 $run prius-like $C --set gearbox.torque_converter=true
 refused "gearbox.tc_stall_at_stop on a power split" "gearbox.tc_stall_at_stop" 2 $run prius-like $C --set gearbox.tc_stall_at_stop=true
 accepted "gearbox.torque_converter on a conventional automatic" $run midsize-sedan $C --set gearbox.torque_converter=true
+accepted "thermal.gearbox_model on a P2 parallel hybrid's automatic (the cold transmission)" $run sonata-hybrid $C --set thermal.gearbox_model=true --set thermal.gearbox_cold_spin_Nm=0.4
+refused "thermal.gearbox_model on a power split (no stepped gearbox)" "thermal.gearbox_model" 2 $run prius-like $C --set thermal.gearbox_model=true
 refused "motor.dc_voltage_V on a generic PMSM" "motor.dc_voltage_V" 2 $run midsize-bev $C --set motor.dc_voltage_V=300
 refused "generator.dc_kT_NmpA (motor schema in another section)" "generator.dc_kT_NmpA" 2 $run prius-like $C --set generator.dc_kT_NmpA=0.5
 refused "motor.peak_efficiency with model map" "motor.peak_efficiency" 2 $run midsize-bev $C --set motor.model=map --set motor.peak_efficiency=0.9

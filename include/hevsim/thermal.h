@@ -182,6 +182,11 @@ double hev_thermal_gearbox_cold_share(double T_K);
  * turning (omega > 0) tends to the coolant (s->engine_K) as
  * exp(-UA dt / C), the oil-to-coolant heat exchanger. Returns the extra fuel, J (0 with the model
  * off, no engine, the engine not fuelled or not driving). */
+/* The cold gearbox's extra input power at the oil temperature s->gearbox_K
+ * (the formula of hev_thermal_gearbox_advance), W: 0 when warm, with the
+ * model off or the gearbox not driven (p_in_W <= 0). */
+double hev_thermal_gearbox_extra_W(const hev_thermal *m, const hev_thermal_state *s,
+                                   double w_in_radps, double p_in_W, double eta_hot);
 double hev_thermal_gearbox_advance(const hev_thermal *m, hev_thermal_state *s, double dt_s,
                                    double w_in_radps, double p_in_W, double loss_W,
                                    double eta_hot, double omega_radps, double torque_Nm,

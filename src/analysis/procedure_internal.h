@@ -14,7 +14,9 @@ typedef struct proc_ctx {
   double soc, soc_min, soc_max;
   double soc_test;       /* NAN, or the SOC the measured run starts at after a prep (balance runs) */
   int has_battery, has_engine, battery_thermal;
-  int gearbox_cold;      /* thermal.gearbox_model on a stepped conventional gearbox */
+  int gearbox_cold;      /* thermal.gearbox_model on a stepped gearbox (conventional or parallel) */
+  double gb_on_J[2];     /* this phase's cold-gearbox extra with the engine driving: input work, fuel */
+  double gb_off_J;       /* the same input work with the engine off (a hybrid's pack gives it) */
   double battery_K;
   double lhv_Jpkg, density_kgpL;
   double aux_extra_W;    /* climate load on the accessory bus (electric equivalent) */

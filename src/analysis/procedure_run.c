@@ -57,6 +57,14 @@ static double thermal_fuel_J(const hev_phase *ph) {
   return ph->friction_fuel_J + ph->gearbox_fuel_J + ph->catalyst_fuel_J + ph->warmup_idle_fuel_J;
 }
 
+/* A hybrid's electrically driven cold-gearbox work of the phase at the fuel
+ * per unit of it of the phase's engine-driven steps: the pack's energy is
+ * the engine's in a charge-sustaining test (the machine's and the pack's
+ * losses on that way are not counted: a lower bound). */
+static double gearbox_off_fuel_J(const proc_ctx *c) {
+  return c->gb_on_J[0] > 0 ? c->gb_off_J * c->gb_on_J[1] / c->gb_on_J[0] : 0.0;
+}
+
 /* Phase `b` appended to `acc` (the same vehicle, one after the other). */
 void proc_phase_add(proc_ctx *c, hev_phase *acc, const hev_phase *b) {
   if (!acc->sum.steps) {
@@ -103,6 +111,7 @@ static void phase_close(proc_ctx *c, hev_sim *sim, hev_phase *ph, const hev_summ
   hev_summary *s = &ph->sum;
   summary_sub(s, &now, start);
   s->cycle_distance_m = cyc_dist_m;
+  ph->gearbox_fuel_J += gearbox_off_fuel_J(c);
   double thermal_J = thermal_fuel_J(ph);
   s->audit.fuel_J += thermal_J;
   if (c->lhv_Jpkg > 0) s->fuel_kg += thermal_J / c->lhv_Jpkg;
@@ -199,7 +208,12 @@ static int heat_hold(const proc_ctx *c) {
 }
 
 /* The cold transmission's extra fuel over the step (thermal.gearbox_model):
- * the hot run's gearbox input speed, input power and loss at its gear. */
+ * the hot run's gearbox input speed, input power and loss at its gear. With
+ * the engine driving it costs the engine's marginal fuel; a parallel
+ * hybrid's gearbox driven electrically (engine off) takes the extra from the
+ * pack: its input work (gb_off_J, heating the oil as well) is priced at the
+ * phase's close at the fuel per input work of the phase's engine-driven
+ * steps (gearbox_off_fuel_J). */
 static double gearbox_cold_fuel_J(proc_ctx *c, const hev_pt_step *o, const hev_demand *d,
                                   double fuel_W) {
   const hev_gearbox_params *g = &c->v.gearbox;
@@ -207,10 +221,18 @@ static double gearbox_cold_fuel_J(proc_ctx *c, const hev_pt_step *o, const hev_d
   if (o->gear >= 1 && o->gear <= g->n_ratios)
     w_in = fabs(d->wheel_omega_radps) * g->ratios[o->gear - 1] * g->final_drive;
   double p_out = o->wheel_force_N * d->v_mps, p_in = p_out > 0 ? p_out + loss_W : 0.0;
-  return hev_thermal_gearbox_advance(&c->model, &c->th, dt, w_in, p_in, loss_W, g->efficiency,
-                                     o->engine_omega_radps, o->engine_torque_Nm,
-                                     o->engine_on ? fuel_W : 0.0);
+  double on_W = o->engine_on ? fuel_W : 0.0, heat_W = loss_W, extra_W = 0.0;
+  if (c->has_battery) {
+    extra_W = hev_thermal_gearbox_extra_W(&c->model, &c->th, w_in, p_in, g->efficiency);
+    if (!(on_W > 0 && o->engine_omega_radps > 0)) c->gb_off_J += extra_W * dt, heat_W += extra_W;
+  }
+  double fuel_J = hev_thermal_gearbox_advance(&c->model, &c->th, dt, w_in, p_in, heat_W,
+                                              g->efficiency, o->engine_omega_radps,
+                                              o->engine_torque_Nm, on_W);
+  if (fuel_J > 0) c->gb_on_J[0] += extra_W * dt, c->gb_on_J[1] += fuel_J;
+  return fuel_J;
 }
+
 
 /* A charge-depleting test waits for the engine's first start before the
  * hybrids' cold-start stages (catalyst heating at the key-on, warm-up hold):
@@ -273,6 +295,7 @@ static void phase_open(proc_ctx *c, hev_sim *sim, hev_phase *ph, const char *nam
   ph->t_end_s = t1;
   ph->engine_K_start = c->th.engine_K;
   ph->gearbox_K_start = c->gearbox_cold ? c->th.gearbox_K : (double)NAN;
+  c->gb_on_J[0] = c->gb_on_J[1] = c->gb_off_J = 0.0;
   ph->battery_K_start = c->battery_K;
   hev_sim_summary(sim, start);
   *soc_start = start->steps ? start->soc_final : c->soc;
@@ -463,9 +486,9 @@ int proc_ctx_init(proc_ctx *c, const hev_vehicle_params *v, double ambient_K, in
   }
   if (tp.engine_model && tp.gearbox_model) {
     int t = v->gearbox.type;
-    if (c->has_battery || !c->has_engine || (t != HEV_GEARBOX_MANUAL && t != HEV_GEARBOX_AUTOMATIC))
-      return hev_error_set(e, HEV_EINVAL, "thermal.gearbox_model: expected a conventional vehicle "
-                           "(engine, no battery) with a manual or automatic gearbox");
+    if ((c->has_battery && v->info.architecture != HEV_ARCH_PARALLEL) || !c->has_engine || (t != HEV_GEARBOX_MANUAL && t != HEV_GEARBOX_AUTOMATIC))
+      return hev_error_set(e, HEV_EINVAL, "thermal.gearbox_model: expected a conventional or "
+                           "parallel hybrid vehicle with a manual or automatic gearbox");
     c->gearbox_cold = 1;
   }
   if (tp.engine_model) hev_thermal_cold(&c->model, ambient_K, &c->th);

@@ -446,6 +446,18 @@ static void test_nec_correction(void **state) {
   free(r);
 }
 
+/* The first n phases of a cold-transmission run: the audit closes with the
+ * gearbox's bin, the gearbox costs fuel, the oil warms and stays below 80 C. */
+static void cold_gearbox_phases(const hev_proc_result *r, int n) {
+  for (int k = 0; k < n; k++) {
+    const hev_phase *ph = &r->phase[k];
+    if (!(fabs(ph->residual_J) < 1e-6 * ph->sum.audit.traction_J))
+      fail_msg("%s: residual %g J", ph->name, ph->residual_J);
+    assert_true(ph->gearbox_fuel_J > 0);
+    assert_true(ph->gearbox_K_end > ph->gearbox_K_start && ph->gearbox_K_end < 353.15);
+  }
+}
+
 /* The cold transmission (thermal.gearbox_model): each phase's audit closes
  * with its bin, it costs fuel in every FTP bag (the oil still below 80 C in
  * bag 3), the 10 min soak cools the oil as the engine's exponential, the
@@ -459,13 +471,7 @@ static void test_cold_gearbox(void **state) {
   assert_true(v->gearbox.type == HEV_GEARBOX_AUTOMATIC || v->gearbox.type == HEV_GEARBOX_MANUAL);
   v->thermal.gearbox_model = 1;
   if (hev_procedure_run(v, HEV_PROC_FTP75, NULL, r, &e)) fail_msg("%s", e.msg);
-  for (int k = 0; k < 3; k++) {
-    const hev_phase *ph = &r->phase[k];
-    if (!(fabs(ph->residual_J) < 1e-6 * ph->sum.audit.traction_J))
-      fail_msg("%s: residual %g J", ph->name, ph->residual_J);
-    assert_true(ph->gearbox_fuel_J > 0);
-    assert_true(ph->gearbox_K_end > ph->gearbox_K_start && ph->gearbox_K_end < 353.15);
-  }
+  cold_gearbox_phases(r, 3);
   HEV_CHECK_REL(r->phase[0].gearbox_K_start, 298.15, 1e-14);
   HEV_CHECK_REL(r->phase[2].gearbox_K_start,
                 298.15 + (r->phase[1].gearbox_K_end - 298.15) * exp(-600 / (2.4 * 3600)), 1e-12);
@@ -481,10 +487,36 @@ static void test_cold_gearbox(void **state) {
   HEV_CHECK_RC(hev_procedure_run(v, HEV_PROC_FTP75, NULL, r, &e), HEV_EINVAL);
   assert_non_null(strstr(e.msg, "thermal.gearbox_model"));
   free(v);
-  v = load("sonata-hybrid");
+  v = load("prius-like"); /* a power split: no stepped gearbox */
   v->thermal.gearbox_model = 1;
   HEV_CHECK_RC(hev_procedure_run(v, HEV_PROC_FTP75, NULL, r, &e), HEV_EINVAL);
   assert_non_null(strstr(e.msg, "thermal.gearbox_model"));
+  free(v);
+  free(h);
+  free(r);
+}
+
+/* The cold transmission of a parallel (P2) hybrid: the audit closes in every
+ * bag, the gearbox costs fuel in each (the engine-driven steps at the
+ * engine's marginal fuel, the electrically driven ones priced at the bag's
+ * fuel per unit of that work), the oil warms, and it is an overlay: the
+ * composite's run without it plus the bins (the charge balance finds the
+ * same initial SOC, so the hot run is the same). */
+static void test_cold_gearbox_parallel(void **state) {
+  (void)state;
+  hev_vehicle_params *v = load("sonata-hybrid");
+  hev_proc_result *r = malloc(sizeof *r), *h = malloc(sizeof *h);
+  hev_err e;
+  assert_true(v->gearbox.type == HEV_GEARBOX_AUTOMATIC);
+  if (hev_procedure_run(v, HEV_PROC_FTP75, NULL, h, &e)) fail_msg("%s", e.msg);
+  v->thermal.gearbox_model = 1;
+  if (hev_procedure_run(v, HEV_PROC_FTP75, NULL, r, &e)) fail_msg("%s", e.msg);
+  cold_gearbox_phases(r, 4);
+  for (int k = 0; k < 4; k++) {
+    const hev_phase *ph = &r->phase[k];
+    HEV_CHECK_REL(ph->sum.audit.fuel_J - ph->gearbox_fuel_J, h->phase[k].sum.audit.fuel_J, 1e-12);
+  }
+  assert_true(r->result_mpg < h->result_mpg);
   free(v);
   free(h);
   free(r);
@@ -753,6 +785,7 @@ int main(void) {
       cmocka_unit_test(test_nec_correction),
       cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_cold_gearbox),
+    cmocka_unit_test(test_cold_gearbox_parallel),
       cmocka_unit_test(test_gearbox_warmer),
       cmocka_unit_test(test_uf_tables),
       cmocka_unit_test(test_mct),

@@ -76,6 +76,10 @@ static const hev_param ratings_params[] = {
      .unit = "", .help = "parallel p2 with an automatic: the automatic keeps its torque "
      "converter between the motor and the gearbox (VW group's 3.0 L hybrids); false: the "
      "motor and its clutch replace it (ZF 8HP hybrid)"},
+    {.key = "cold_gearbox", .type = HEV_P_BOOL, .offset = OFF(cold_gearbox), .def = 0,
+     .unit = "", .help = "parallel with a stepped gearbox: the cold transmission in the test "
+     "procedures (thermal.gearbox_model, CO2MPAS's cold losses below 80 C), as every "
+     "conventional car's stepped gearbox has it; off in the hybrids' recipe (docs/validation.md)"},
 };
 #undef REAL
 #undef OFF
@@ -148,6 +152,12 @@ static const char *ratings_reads(const hev_ratings *r, const char *k) {
                                  r->transmission != HEV_TRANS_AT))
     return "the architecture is parallel with motor_position p2 and transmission at (a "
            "conventional car's automatic has its converter by rule)";
+  if (IS("cold_gearbox") &&
+      (arch != HEV_ARCH_PARALLEL || (r->transmission != HEV_TRANS_AT &&
+                                     r->transmission != HEV_TRANS_DCT &&
+                                     r->transmission != HEV_TRANS_MANUAL)))
+    return "the architecture is parallel with a stepped transmission (at, dct or manual; a "
+           "conventional car's stepped gearbox has it by rule)";
   if (IS("cylinder_deactivation") &&
       (arch == HEV_ARCH_BEV || arch == HEV_ARCH_POWERSPLIT ||
        r->engine_tech == HEV_TECH_ATKINSON || r->engine_tech == HEV_TECH_DIESEL))

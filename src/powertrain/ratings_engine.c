@@ -339,10 +339,14 @@ static double engine_torque_at_Nm(const hev_engine_params *p, double w) {
  * procedures (thermal.gearbox_model, thermal.h): CO2MPAS's cold constants
  * against the hot ones above (co2mpas/defaults.py): an automatic's are
  * thermal.c's defaults, a manual's or DCT's spin 7.799e-5 N m/rpm (1.2959e-4
- * - 5.1596e-5) and efficiency 0.97937 / 0.98952. Hybrids' gearboxes are not
- * given it (their input is driven by the machine as well). */
+ * - 5.1596e-5) and efficiency 0.97937 / 0.98952. A parallel hybrid's
+ * gearbox has it with ratings.cold_gearbox only (off in the hybrids' recipe:
+ * docs/validation.md, PHEV, sixth session); its electrically driven steps
+ * are priced in the procedure (procedure_run.c gearbox_cold_fuel_J). */
 static void cold_gearbox_rule(const hev_ratings *r, hev_vehicle_params *v, hev_rule_notes *n) {
-  if (r->architecture != HEV_ARCH_CONVENTIONAL) return;
+  if (r->architecture != HEV_ARCH_CONVENTIONAL &&
+      !(r->architecture == HEV_ARCH_PARALLEL && r->cold_gearbox))
+    return;
   int at = r->transmission == HEV_TRANS_AT;
   v->present[HEV_SEC_THERMAL] = 1;
   v->thermal.gearbox_model = 1;

@@ -460,6 +460,24 @@ static void cold_gearbox_rules(void **state) {
   r.transmission = HEV_TRANS_CVT;
   HEV_CHECK_RC(hev_ratings_derive(&r, "c", &v, &n, NULL), HEV_OK);
   assert_int_equal(v.thermal.gearbox_model, 0);
+  /* a parallel hybrid's DCT: only with ratings.cold_gearbox, the manual/DCT
+     constants; the key refused on a conventional car and on a CVT */
+  hev_err e;
+  r.architecture = HEV_ARCH_PARALLEL, r.engine_tech = HEV_TECH_DI, r.transmission = HEV_TRANS_DCT;
+  HEV_CHECK_RC(hev_ratings_derive(&r, "h", &v, &n, NULL), HEV_OK);
+  assert_int_equal(v.thermal.gearbox_model, 0);
+  HEV_CHECK_RC(hev_ratings_set(&r, "ratings.cold_gearbox=true", NULL), HEV_OK);
+  HEV_CHECK_RC(hev_ratings_check_unread(&r, &e), HEV_OK);
+  HEV_CHECK_RC(hev_ratings_derive(&r, "h", &v, &n, NULL), HEV_OK);
+  assert_int_equal(v.thermal.gearbox_model, 1);
+  HEV_CHECK_REL(v.thermal.gearbox_cold_efficiency, 0.97936885 / 0.98951775, 1e-15);
+  HEV_CHECK_RC(hev_vehicle_check_unread(&v, &e), HEV_OK);
+  r.transmission = HEV_TRANS_CVT;
+  assert_int_not_equal(hev_ratings_check_unread(&r, &e), HEV_OK);
+  assert_non_null(strstr(e.msg, "cold_gearbox"));
+  r.architecture = HEV_ARCH_CONVENTIONAL, r.transmission = HEV_TRANS_AT;
+  assert_int_not_equal(hev_ratings_check_unread(&r, &e), HEV_OK);
+  assert_non_null(strstr(e.msg, "cold_gearbox"));
 }
 
 /* Only the conventional powertrain models a torque converter: a parallel

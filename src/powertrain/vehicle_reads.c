@@ -128,10 +128,10 @@ static int thermal_ptc(const hev_vehicle_params *v, const void *sb) {
   return v->present[HEV_SEC_ENGINE] && p->ptc_heater_W > 0;
 }
 
-/* The cold transmission: a conventional car's manual or automatic gearbox. */
+/* The cold transmission: a conventional car's or a parallel hybrid's manual or automatic gearbox. */
 static int thermal_gb(const hev_vehicle_params *v, const void *sb) {
   (void)sb;
-  return v->info.architecture == HEV_ARCH_CONVENTIONAL &&
+  return (v->info.architecture == HEV_ARCH_CONVENTIONAL || v->info.architecture == HEV_ARCH_PARALLEL) &&
          (v->gearbox.type == HEV_GEARBOX_MANUAL || v->gearbox.type == HEV_GEARBOX_AUTOMATIC);
 }
 static int thermal_gb_on(const hev_vehicle_params *v, const void *sb) {
@@ -231,10 +231,10 @@ static const read_rule rules[] = {
      "the vehicle has an engine (without one the cabin heater is electric: heater_kW, heater_cop)"},
     {&hev_thermal_schema, "ptc_coolant_max_K", thermal_ptc, "the vehicle has an engine and .ptc_heater_kW is above 0"},
     {&hev_thermal_schema, "gearbox_model", thermal_gb,
-     "architecture is conventional with a manual or automatic gearbox"},
+     "architecture is conventional or parallel with a manual or automatic gearbox"},
     {&hev_thermal_schema, "gearbox_heat_capacity_kJ_per_K gearbox_cold_spin_Nm gearbox_cold_spin_Nm_per_krpm "
      "gearbox_cold_efficiency gearbox_warmer_W_per_K", thermal_gb_on,
-     "architecture is conventional with a manual or automatic gearbox and .gearbox_model is true"},
+     "architecture is conventional or parallel with a manual or automatic gearbox and .gearbox_model is true"},
     {&hev_thermal_schema, "hybrid_warmup_K hybrid_catalyst_heating_s hybrid_catalyst_heating_rpm hybrid_heat_ambient_K", thermal_hybrid,
      "the vehicle has an engine and a battery (a hybrid)"},
     {&hev_body_schema, "drag_coefficient frontal_area_m2 rolling_c0 rolling_c1_s2pm2 air_density_kgpm3", road_physics,

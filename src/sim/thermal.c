@@ -422,18 +422,27 @@ static double warmer_K(const hev_thermal_params *p, double T_K, double coolant_K
   return coolant_K + (T_K - coolant_K) * exp(-p->gearbox_warmer_WpK * dt_s / p->gearbox_heat_capacity_JpK);
 }
 
+double hev_thermal_gearbox_extra_W(const hev_thermal *m, const hev_thermal_state *s,
+                                   double w_in_radps, double p_in_W, double eta_hot) {
+  const hev_thermal_params *p = &m->p;
+  double x = hev_thermal_gearbox_cold_share(s->gearbox_K);
+  if (!p->gearbox_model || !(x > 0 && p_in_W > 0 && w_in_radps > 0 && eta_hot > 0)) return 0.0;
+  double f = p->gearbox_cold_efficiency;
+  double spin_Nm = p->gearbox_cold_spin_Nm + p->gearbox_cold_spin_Nm_per_radps * w_in_radps;
+  return x * (p_in_W * (1.0 / f - 1.0) + w_in_radps * spin_Nm / (f * eta_hot));
+}
+
 double hev_thermal_gearbox_advance(const hev_thermal *m, hev_thermal_state *s, double dt_s,
                                    double w_in_radps, double p_in_W, double loss_W,
                                    double eta_hot, double omega_radps, double torque_Nm,
                                    double fuel_W) {
   const hev_thermal_params *p = &m->p;
   if (!p->engine_model || !p->gearbox_model || !m->engine || !(dt_s > 0)) return 0.0;
-  double x = hev_thermal_gearbox_cold_share(s->gearbox_K), extra_W = 0.0, fuel_J = 0.0;
-  if (x > 0 && p_in_W > 0 && w_in_radps > 0 && fuel_W > 0 && omega_radps > 0 && eta_hot > 0) {
-    double f = p->gearbox_cold_efficiency;
-    double spin_Nm = p->gearbox_cold_spin_Nm + p->gearbox_cold_spin_Nm_per_radps * w_in_radps;
-    extra_W = x * (p_in_W * (1.0 / f - 1.0) + w_in_radps * spin_Nm / (f * eta_hot));
-    fuel_J = extra_fuel_W(m->engine, omega_radps, torque_Nm, extra_W / omega_radps) * dt_s;
+  double extra_W = 0.0, fuel_J = 0.0;
+  if (fuel_W > 0 && omega_radps > 0) {
+    extra_W = hev_thermal_gearbox_extra_W(m, s, w_in_radps, p_in_W, eta_hot);
+    if (extra_W > 0)
+      fuel_J = extra_fuel_W(m->engine, omega_radps, torque_Nm, extra_W / omega_radps) * dt_s;
   }
   double heat_J = ((loss_W > 0 ? loss_W : 0.0) + extra_W) * dt_s;
   double T = s->gearbox_K + heat_J / p->gearbox_heat_capacity_JpK, top = p->thermostat_K - 5.0;
