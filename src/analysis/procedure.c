@@ -279,6 +279,10 @@ static int cd_test(proc_ctx *c, hev_proc_result *r, const char *cycle, int maxc,
   const char *proc = hev_procedure_name(r->procedure);
   if (!c->has_battery || !c->has_engine)
     return hev_error_set(e, HEV_EINVAL, "%s: needs a vehicle with a battery and an engine", proc);
+  if (c->gearbox_cold) /* its electric part is priced in fuel (gearbox_off_fuel_J), not in the pack */
+    return hev_error_set(e, HEV_EINVAL, "thermal.gearbox_model: not in %s (a hybrid's cold "
+                         "gearbox driven from the pack is booked as fuel, not as battery energy): "
+                         "set it false", proc);
   hev_cycle *cy;
   int rc = builtin(cycle, &cy, e);
   if (rc) return rc;

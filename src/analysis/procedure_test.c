@@ -501,7 +501,8 @@ static void test_cold_gearbox(void **state) {
  * engine's marginal fuel, the electrically driven ones priced at the bag's
  * fuel per unit of that work), the oil warms, and it is an overlay: the
  * composite's run without it plus the bins (the charge balance finds the
- * same initial SOC, so the hot run is the same). */
+ * same initial SOC, so the hot run is the same); refused in a
+ * charge-depleting test. */
 static void test_cold_gearbox_parallel(void **state) {
   (void)state;
   hev_vehicle_params *v = load("sonata-hybrid");
@@ -517,6 +518,9 @@ static void test_cold_gearbox_parallel(void **state) {
     HEV_CHECK_REL(ph->sum.audit.fuel_J - ph->gearbox_fuel_J, h->phase[k].sum.audit.fuel_J, 1e-12);
   }
   assert_true(r->result_mpg < h->result_mpg);
+  /* not in a charge-depleting test: its electric part would not reach the pack */
+  HEV_CHECK_RC(hev_procedure_run(v, HEV_PROC_CD_UDDS, NULL, r, &e), HEV_EINVAL);
+  assert_non_null(strstr(e.msg, "thermal.gearbox_model"));
   free(v);
   free(h);
   free(r);
