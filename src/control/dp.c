@@ -439,27 +439,40 @@ typedef long vl __attribute__((vector_size(32))); /* a lane's mask: all ones or 
 #define SEL(m, a, b) ((vd)(((vl)(a) & (m)) | ((vl)(b) & ~(m))))
 #define DP_VB (DP_BLOCK / DP_VL) /* lane groups of a block */
 
-static inline void lanes_splat(double x, vd *out) {
-  for (int l = 0; l < DP_VL; l++) (*out)[l] = x;
-}
+static inline void lanes_splat(double x, vd *out) { *out = (vd)_mm256_set1_pd(x); }
 
 static inline int lanes_any(const vl *m) { return _mm256_movemask_pd((__m256d)*m) != 0; }
 
-/* J at the lanes' cells and the next ones. */
-static inline void lanes_gather(const double *J, const vli *ii, vd *ja, vd *jb) {
-  *ja = (vd)_mm256_i32gather_pd(J, (__m128i)*ii, 8);
-  *jb = (vd)_mm256_i32gather_pd(J + 1, (__m128i)*ii, 8);
+/* J at the lanes' cells iid (whole numbers as doubles) and the next ones:
+ * two loads where the four cells follow each other (the common case: the
+ * points are a grid step apart and so, nearly, are their next SOCs), else
+ * two gathers. The same values either way. */
+static inline void lanes_load(const double *J, vd iid, vd *ja, vd *jb) {
+  const vd seq = {0.0, 1.0, 2.0, 3.0};
+  vd first;
+  lanes_splat(iid[0], &first);
+  vl run = iid == first + seq;
+  if (_mm256_movemask_pd((__m256d)run) == 0xF) {
+    const double *at = J + (int)iid[0];
+    *ja = (vd)_mm256_loadu_pd(at);
+    *jb = (vd)_mm256_loadu_pd(at + 1);
+    return;
+  }
+  vli ii = __builtin_convertvector(iid, vli);
+  *ja = (vd)_mm256_i32gather_pd(J, (__m128i)ii, 8);
+  *jb = (vd)_mm256_i32gather_pd(J + 1, (__m128i)ii, 8);
 }
 
 static inline void lane_sqrt(const vd *d, vd *out) { *out = (vd)_mm256_sqrt_pd((__m256d)*d); }
 
 /* A block's grid points as pt_of gives them, by lanes (the fields that
- * depend on the point; c0 holds the rest, the same at every point), with
- * each point's best so far; g0: the first group with a point on or above
- * the boundary (the others are not swept); all_r: every point has a
- * resistance (current() never divides). */
+ * depend on the point; c0 holds the rest, the same at every point; R4 =
+ * 4 R, exact), with each point's best so far; g0: the first group with a
+ * point on or above the boundary (the others are not swept); all_r: every
+ * point has a resistance (current() never divides). */
 typedef struct lane_pts {
-  vd soc[DP_VB], E[DP_VB], R[DP_VB], EE[DP_VB], inv_2R[DP_VB], imax_chg[DP_VB], imax_tol[DP_VB];
+  vd soc[DP_VB], E[DP_VB], R[DP_VB], R4[DP_VB], EE[DP_VB], inv_2R[DP_VB], imax_chg[DP_VB],
+      imax_tol[DP_VB];
   vd best[DP_VB];
   vl arg[DP_VB];
   pt_batt c0;
@@ -490,6 +503,7 @@ static void lanes_fill(const hev_dp *dp, const pt_cache *c, int i0, int i1, doub
     size_t i = (size_t)(i0 + l < i1 ? i0 + l : i1 - 1);
     int g = l / DP_VL, a = l % DP_VL;
     P->soc[g][a] = v[PT_SOC * N + i], P->E[g][a] = v[PT_E * N + i], P->R[g][a] = v[PT_R * N + i];
+    P->R4[g][a] = 4.0 * P->R[g][a];
     P->EE[g][a] = v[PT_EE * N + i], P->inv_2R[g][a] = v[PT_INV_2R * N + i];
     P->imax_chg[g][a] = v[PT_IMAX_CHG * N + i], P->imax_tol[g][a] = v[PT_IMAX_TOL * N + i];
     P->best[g][a] = INF, P->arg[g][a] = -1;
@@ -498,45 +512,66 @@ static void lanes_fill(const hev_dp *dp, const pt_cache *c, int i0, int i1, doub
   }
 }
 
-/* soc_step_pt of candidate m at lane group g: the next SOC and whether the
- * step is allowed. */
-static inline void lanes_soc_next(const lane_pts *P, int g, const cand *m, vd *s1_out, vl *ok_out) {
+/* The constants of a block's sweep as locals (the stores of the groups'
+ * best would otherwise make the compiler reload them at every group). */
+typedef struct lane_k {
+  double lo, h, inv_h, x_top, x_top_eps, i_top;
+  double k_dis, k_chg, i_dis_tol, v_min, soc_lo;
+  int all_r;
+} lane_k;
+
+static lane_k lanes_k(const hev_dp *dp, const lane_pts *P) {
   const pt_batt *c = &P->c0;
-  vd E = P->E[g], R = P->R[g], inv = P->inv_2R[g], p, d, sq, i;
-  lanes_splat(m->p, &p);
-  d = P->EE[g] - 4.0 * R * p;
-  lane_sqrt(&d, &sq);
-  i = (E - sq) * inv;
-  if (!P->all_r) i = SEL(inv > 0.0, i, p / E);
-  if (m->p >= 0.0) {
-    vl ok = ~(d < 0.0) & ~(i > c->i_dis_tol) & ~(E - R * i < c->v_min);
-    vd s1 = P->soc[g] - i * c->k_dis;
-    *ok_out = ok & ~(s1 < c->soc_lo);
-    *s1_out = s1;
-    return;
-  }
-  vl over = -i > P->imax_tol[g];
-  *ok_out = m->clamp ? over | ~over : ~over;
-  vd lim = -P->imax_chg[g];
-  i = SEL(over, lim, i);
-  *s1_out = P->soc[g] - i * c->k_chg;
+  return (lane_k){dp->lo, dp->h, dp->inv_h, dp->x_top, dp->x_top + 1e-9, dp->i_top,
+                  c->k_dis, c->k_chg, c->i_dis_tol, c->v_min, c->soc_lo, P->all_r};
 }
 
+/* soc_step_pt of power p (a lane's copy of the candidate's) at lane group
+ * g: the next SOC and, in *ok, whether the step is allowed; dis: p >= 0. */
+__attribute__((always_inline)) static inline vd lanes_soc_next(const lane_pts *P, const lane_k *K, int g,
+                                                               vd p, int dis, int clamp, vl *ok) {
+  vd E = P->E[g], d = P->EE[g] - P->R4[g] * p, sq, i;
+  lane_sqrt(&d, &sq);
+  i = (E - sq) * P->inv_2R[g];
+  if (!K->all_r) i = SEL(P->inv_2R[g] > 0.0, i, p / E);
+  if (dis) {
+    vd s1 = P->soc[g] - i * K->k_dis;
+    *ok = ~(d < 0.0) & ~(i > K->i_dis_tol) & ~(E - P->R[g] * i < K->v_min) & ~(s1 < K->soc_lo);
+    return s1;
+  }
+  vl over = -i > P->imax_tol[g];
+  *ok = clamp ? over | ~over : ~over;
+  i = SEL(over, -P->imax_chg[g], i);
+  return P->soc[g] - i * K->k_chg;
+}
+
+/* Row r as lanes_cost reads it, taken once per candidate. */
+typedef struct lane_row {
+  const double *J;
+  double b, b_eps, bJ, cell; /* cell: r->cell as a double */
+} lane_row;
+
 /* interp_cell of row r at s1 in the lanes where *ok (the others' values are
- * not used: their cell is clamped into the row), INF masked out of *ok. */
-static inline void lanes_cost(const hev_dp *dp, const jrow *r, const vd *s1p, vl *ok, vd *jn_out) {
-  vd s1 = *s1p, x = (s1 - dp->lo) * dp->inv_h, zero, one, top, inf_v, ja, jb;
-  lanes_splat(0.0, &zero), lanes_splat(1.0, &one), lanes_splat(dp->x_top, &top), lanes_splat(INF, &inf_v);
-  vl m = (s1 >= r->b_eps) & ~(x > dp->x_top + 1e-9);
-  x = SEL(x > dp->x_top, top, x);
-  vli ii = __builtin_convertvector(SEL(x > 0.0, x, zero), vli), itop = ii > dp->i_top;
-  ii = (ii & ~itop) | (dp->i_top & itop);
-  vd iid = __builtin_convertvector(ii, vd), f = x - iid;
+ * not used: their cell is clamped into the row); *ok gets the row's mask
+ * (an INF cost needs none: fuel + INF is never below a best). The cell is
+ * interp_cell's int as a double: trunc(x) clamped to 0..i_top is the int
+ * of x clamped to 0..x_top (NaN: 0), computed beside x's clamp. */
+__attribute__((always_inline)) static inline vd lanes_cost(const lane_k *K, const lane_row *r, vd s1,
+                                                           vl *ok) {
+  vd x = (s1 - K->lo) * K->inv_h, zero, one, top, itop, inf_v, ja, jb;
+  lanes_splat(0.0, &zero), lanes_splat(1.0, &one), lanes_splat(K->x_top, &top);
+  lanes_splat(K->i_top, &itop), lanes_splat(INF, &inf_v);
+  vl m = (s1 >= r->b_eps) & ~(x > K->x_top_eps);
+  vd t = (vd)_mm256_round_pd((__m256d)x, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+  t = (vd)_mm256_max_pd((__m256d)t, (__m256d)zero); /* 0 for NaN, -0 and below */
+  vd iid = (vd)_mm256_min_pd((__m256d)t, (__m256d)itop);
+  x = SEL(x > K->x_top, top, x);
+  vd f = x - iid;
   f = SEL(f < 0.0, zero, f);
-  lanes_gather(r->J, &ii, &ja, &jb);
-  vl inb = iid <= (double)r->cell;
+  lanes_load(r->J, iid, &ja, &jb);
+  vl inb = iid <= r->cell;
   if (lanes_any(&inb)) { /* the boundary inside the cell: interpolate from it */
-    vd sb = dp->lo + iid * dp->h + dp->h, den = sb - r->b, bj;
+    vd sb = K->lo + iid * K->h + K->h, den = sb - r->b, bj;
     vd fb = SEL(den > 1e-15, (s1 - r->b) / den, one);
     fb = SEL(fb < 0.0, zero, fb);
     fb = SEL(fb > 1.0, one, fb);
@@ -550,39 +585,44 @@ static inline void lanes_cost(const hev_dp *dp, const jrow *r, const vd *s1p, vl
     vd spec = SEL(f <= 0.0, ja, SEL(f >= 1.0, jb, inf_v));
     jn = SEL(inf, spec, jn);
   }
-  *ok &= m & (jn != INF);
-  *jn_out = jn;
+  *ok &= m;
+  return jn;
 }
 
-/* Candidate m at lane group g: its cost and index where it is allowed and
- * below *best (the candidates come in their order: the first of equal
- * costs is kept, as best_cands keeps it). */
-static inline void lanes_try(const hev_dp *dp, const lane_pts *P, int g, const jrow *r,
-                             const cand *m, vd *best, vl *arg) {
-  vd s1, jn;
-  vl ok, jj;
+/* Candidate m at lane groups g0..ng-1 of P, row r0: its cost and index
+ * where it is allowed and below the group's best (the candidates come in
+ * their order: the first of equal costs is kept, as best_cands keeps it). */
+__attribute__((always_inline)) static inline void lanes_cand(const lane_pts *P, const lane_k *K, int g0,
+                                                             int ng, const jrow *r0, const cand *m,
+                                                             int dis, vd *best, vl *arg) {
+  lane_row r = {r0->J, r0->b, r0->b_eps, r0->bJ, r0->cell};
+  vd p, fuel;
+  vl jj;
+  lanes_splat(m->p, &p), lanes_splat(m->fuel, &fuel);
   for (int l = 0; l < DP_VL; l++) jj[l] = m->j;
-  lanes_soc_next(P, g, m, &s1, &ok);
-  lanes_cost(dp, r, &s1, &ok, &jn);
-  vd v = m->fuel + jn;
-  vl upd = ok & (v < *best);
-  *best = SEL(upd, v, *best);
-  *arg = (*arg & ~upd) | (jj & upd);
+  int clamp = m->clamp;
+  for (int g = g0; g < ng; g++) {
+    vl ok;
+    vd s1 = lanes_soc_next(P, K, g, p, dis, clamp, &ok);
+    vd v = fuel + lanes_cost(K, &r, s1, &ok);
+    vl upd = ok & (v < best[g]);
+    best[g] = SEL(upd, v, best[g]);
+    arg[g] = (arg[g] & ~upd) | (jj & upd);
+  }
 }
 
 /* Grid points i0..i1-1 of row (k, e), a step before the last, E and R
- * varying: lane groups outside, the n candidates cs inside, in their
- * order. Writes only J and pol at (k, e, i0..i1-1). */
+ * varying: the n candidates cs outside, in their order, lane groups
+ * inside. Writes only J and pol at (k, e, i0..i1-1). */
 static void sweep_block_var(hev_dp *dp, int k, int e, int i0, int i1, double bnd,
                             const jrow rows[2], const cand *cs, int n, const pt_cache *pc) {
   lane_pts P;
   lanes_fill(dp, pc, i0, i1, bnd, &P);
-  int ng = (i1 - i0 + DP_VL - 1) / DP_VL;
-  for (int g = P.g0; g < ng; g++) {
-    vd best = P.best[g];
-    vl arg = P.arg[g];
-    for (int j = 0; j < n; j++) lanes_try(dp, &P, g, &rows[cs[j].on], &cs[j], &best, &arg);
-    P.best[g] = best, P.arg[g] = arg;
+  const lane_k K = lanes_k(dp, &P);
+  int ng = (i1 - i0 + DP_VL - 1) / DP_VL, g0 = P.g0;
+  for (int j = 0; j < n; j++) {
+    if (cs[j].p >= 0.0) lanes_cand(&P, &K, g0, ng, &rows[cs[j].on], &cs[j], 1, P.best, P.arg);
+    else lanes_cand(&P, &K, g0, ng, &rows[cs[j].on], &cs[j], 0, P.best, P.arg);
   }
   size_t at = ((size_t)k * 2 + (size_t)e) * (size_t)dp->N + (size_t)i0;
   for (int l = 0; l < i1 - i0; l++) {
