@@ -469,15 +469,29 @@ static inline void lane_sqrt(const vd *d, vd *out) { *out = (vd)_mm256_sqrt_pd((
  * depend on the point; c0 holds the rest, the same at every point; R4 =
  * 4 R, exact), with each point's best so far; g0: the first group with a
  * point on or above the boundary (the others are not swept); all_r: every
- * point has a resistance (current() never divides). */
+ * point has a resistance (current() never divides). p_over: a group's
+ * charge power below which every lane's current is beyond the charge bound
+ * (lanes_over), and s_over the lanes' next SOC then (the bound's current). */
 typedef struct lane_pts {
   vd soc[DP_VB], E[DP_VB], R[DP_VB], R4[DP_VB], EE[DP_VB], inv_2R[DP_VB], imax_chg[DP_VB],
-      imax_tol[DP_VB];
+      imax_tol[DP_VB], s_over[DP_VB];
+  double p_over[DP_VB];
   vd best[DP_VB];
   vl arg[DP_VB];
   pt_batt c0;
   int g0, all_r;
 } lane_pts;
+
+/* The charge power below which soc_step_pt finds the current beyond the
+ * bound imax_tol at a point (E, R, inv_2R): the exact power of a current
+ * T = imax_tol (1 + 1e-6) + 1e-6 A + 1e-12 E / R, p = -(E T + R T^2). The
+ * margins are far above the rounding of the current's root, whose error
+ * grows as E / R (E - sqrt(d) cancels for a small R), so every power below
+ * it is refused or clamped there as soc_step_pt would. */
+static double p_over_of(double E, double R, double inv_2R, double imax_tol) {
+  double T = imax_tol * (1 + 1e-6) + 1e-6 + 2e-12 * E * inv_2R;
+  return -(E * T + R * T * T);
+}
 
 /* The grid's pt_of at step k's dt in c (made when dt changes). */
 static void pts_at(const hev_dp *dp, int k, pt_cache *c) {
@@ -509,7 +523,10 @@ static void lanes_fill(const hev_dp *dp, const pt_cache *c, int i0, int i1, doub
     P->best[g][a] = INF, P->arg[g][a] = -1;
     if (g < P->g0 && P->soc[g][a] >= bnd - SOC_EPS) P->g0 = g;
     P->all_r &= P->inv_2R[g][a] > 0;
+    double po = p_over_of(P->E[g][a], P->R[g][a], P->inv_2R[g][a], P->imax_tol[g][a]);
+    P->p_over[g] = a == 0 || po < P->p_over[g] ? po : P->p_over[g];
   }
+  for (int g = 0; g < DP_VB; g++) P->s_over[g] = P->soc[g] - (-P->imax_chg[g]) * P->c0.k_chg;
 }
 
 /* The constants of a block's sweep as locals (the stores of the groups'
@@ -589,12 +606,36 @@ __attribute__((always_inline)) static inline vd lanes_cost(const lane_k *K, cons
   return jn;
 }
 
-/* Candidate m at lane groups g0..ng-1 of P, row r0: its cost and index
- * where it is allowed and below the group's best (the candidates come in
- * their order: the first of equal costs is kept, as best_cands keeps it). */
+/* A block's costs at s_over by row and group (made when first asked). */
+typedef struct lane_over {
+  vd jn[2][DP_VB];
+  vl ok[2][DP_VB];
+  unsigned char have[2][DP_VB];
+} lane_over;
+
+/* lanes_cost at group g's s_over on row r (on: its index): where a clamped
+ * charge has every lane beyond the bound, the same for every such
+ * candidate of the step. */
+static inline vd lanes_over(const lane_pts *P, const lane_k *K, const lane_row *r, int on, int g,
+                            lane_over *O, vl *ok) {
+  if (!O->have[on][g]) {
+    vl m = (vl)_mm256_set1_epi64x(-1);
+    O->jn[on][g] = lanes_cost(K, r, P->s_over[g], &m);
+    O->ok[on][g] = m, O->have[on][g] = 1;
+  }
+  *ok = O->ok[on][g];
+  return O->jn[on][g];
+}
+
+/* Candidate m at lane groups g0..ng-1 of P, row r0 (index on): its cost
+ * and index where it is allowed and below the group's best (the candidates
+ * come in their order: the first of equal costs is kept, as best_cands
+ * keeps it). A charge below a group's p_over is beyond the bound in every
+ * lane: refused there, or (clamp) at s_over's cost. */
 __attribute__((always_inline)) static inline void lanes_cand(const lane_pts *P, const lane_k *K, int g0,
-                                                             int ng, const jrow *r0, const cand *m,
-                                                             int dis, vd *best, vl *arg) {
+                                                             int ng, const jrow *r0, int on,
+                                                             const cand *m, int dis, lane_over *O,
+                                                             vd *best, vl *arg) {
   lane_row r = {r0->J, r0->b, r0->b_eps, r0->bJ, r0->cell};
   vd p, fuel;
   vl jj;
@@ -603,8 +644,14 @@ __attribute__((always_inline)) static inline void lanes_cand(const lane_pts *P, 
   int clamp = m->clamp;
   for (int g = g0; g < ng; g++) {
     vl ok;
-    vd s1 = lanes_soc_next(P, K, g, p, dis, clamp, &ok);
-    vd v = fuel + lanes_cost(K, &r, s1, &ok);
+    vd v;
+    if (!dis && m->p < P->p_over[g]) {
+      if (!clamp) continue;
+      v = fuel + lanes_over(P, K, &r, on, g, O, &ok);
+    } else {
+      vd s1 = lanes_soc_next(P, K, g, p, dis, clamp, &ok);
+      v = fuel + lanes_cost(K, &r, s1, &ok);
+    }
     vl upd = ok & (v < best[g]);
     best[g] = SEL(upd, v, best[g]);
     arg[g] = (arg[g] & ~upd) | (jj & upd);
@@ -617,12 +664,15 @@ __attribute__((always_inline)) static inline void lanes_cand(const lane_pts *P, 
 static void sweep_block_var(hev_dp *dp, int k, int e, int i0, int i1, double bnd,
                             const jrow rows[2], const cand *cs, int n, const pt_cache *pc) {
   lane_pts P;
+  lane_over O;
   lanes_fill(dp, pc, i0, i1, bnd, &P);
+  memset(O.have, 0, sizeof O.have);
   const lane_k K = lanes_k(dp, &P);
   int ng = (i1 - i0 + DP_VL - 1) / DP_VL, g0 = P.g0;
   for (int j = 0; j < n; j++) {
-    if (cs[j].p >= 0.0) lanes_cand(&P, &K, g0, ng, &rows[cs[j].on], &cs[j], 1, P.best, P.arg);
-    else lanes_cand(&P, &K, g0, ng, &rows[cs[j].on], &cs[j], 0, P.best, P.arg);
+    int on = cs[j].on;
+    if (cs[j].p >= 0.0) lanes_cand(&P, &K, g0, ng, &rows[on], on, &cs[j], 1, &O, P.best, P.arg);
+    else lanes_cand(&P, &K, g0, ng, &rows[on], on, &cs[j], 0, &O, P.best, P.arg);
   }
   size_t at = ((size_t)k * 2 + (size_t)e) * (size_t)dp->N + (size_t)i0;
   for (int l = 0; l < i1 - i0; l++) {
