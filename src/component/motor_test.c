@@ -386,16 +386,10 @@ static void test_coastdown_open_circuit(void **state) {
  * at each file's low-speed, high-torque point checks the copper share. */
 typedef struct adv_point { double rpm, torque_Nm, eta; } adv_point;
 
-static double mean_gap(double power_W, double torque_Nm, double rpm_max, const adv_point *pt,
-                       int n) {
-  hev_motor_params p;
-  hev_motor_params_default(&p);
-  p.model = HEV_MOTOR_GENERIC_INDUCTION;
-  p.power_W = power_W, p.torque_Nm = torque_Nm, p.speed_max_radps = rpm_max * RPM;
-  p.inverter_efficiency = 0.98;
-  p.inverter_loss = HEV_INVERTER_LOSS_CURRENT;
-  p.flux_min = 0.7;
-  hev_motor *m = make(&p);
+/* The mean of model minus published efficiency (motor + inverter at the DC
+ * terminals) over the points. */
+static double params_gap(const hev_motor_params *p, const adv_point *pt, int n) {
+  hev_motor *m = make(p);
   double sum = 0;
   for (int i = 0; i < n; i++) {
     hev_motor_op op;
@@ -405,6 +399,25 @@ static double mean_gap(double power_W, double torque_Nm, double rpm_max, const a
   }
   hev_motor_free(m);
   return sum / n;
+}
+
+/* The ratings path's BEV drive (inverter 0.98 with the phase current) of a
+ * generic model at a rating. */
+static void bev_drive(hev_motor_params *p, int model, double power_W, double torque_Nm,
+                      double rpm_max) {
+  hev_motor_params_default(p);
+  p->model = model;
+  p->power_W = power_W, p->torque_Nm = torque_Nm, p->speed_max_radps = rpm_max * RPM;
+  p->inverter_efficiency = 0.98;
+  p->inverter_loss = HEV_INVERTER_LOSS_CURRENT;
+}
+
+static double mean_gap(double power_W, double torque_Nm, double rpm_max, const adv_point *pt,
+                       int n) {
+  hev_motor_params p;
+  bev_drive(&p, HEV_MOTOR_GENERIC_INDUCTION, power_W, torque_Nm, rpm_max);
+  p.flux_min = 0.7;
+  return params_gap(&p, pt, n);
 }
 
 static void test_generic_induction_advisor(void **state) {
@@ -430,6 +443,36 @@ static void test_generic_induction_advisor(void **state) {
   const adv_point hi75[] = {{1000, 180 * lbft, 0.78}};
   assert_true(fabs(mean_gap(58.6e3, 190, 8000, hi59, 1)) <= 0.039);
   assert_true(fabs(mean_gap(74.6e3 * 1.8, 200 * lbft * 1.8, 10000, hi75, 1)) <= 0.039);
+}
+
+/* The generic PMSM where a BEV cruises (5000-8000 rpm, 15-40 N m: light
+ * torque above base speed, the HWFET's points) against ORNL's measured
+ * combined motor + inverter map of the 2012 Nissan Leaf at its own rating
+ * (80 kW, 280 N m, 10,390 rpm; T. Burress, DOE AMR 2013 APE006 slide 12,
+ * 375 V, 65 C coolant; digitized in 1 % bands, dr14-make/16ESPD
+ * data/ornl_leaf/combined_efficiency_pct.csv at ecfcd1d, the cells of the
+ * 5000-8000 rpm rows and 15-40 N m columns the map measured). The model
+ * is on the map there on average (+0.002, 0.006 more efficient at 6000 rpm
+ * and above) and within the 0.039 band of the induction check above at
+ * every point (5000 rpm / 15 N m 0.875 against 0.895, 7000 rpm / 15 N m
+ * 0.863 against 0.839): the drive loss at cruise that the D3 i3 does not
+ * show (docs/validation.md, bev-d3) is not a shape lossier than this
+ * measured production machine. */
+static void test_generic_pmsm_leaf_cruise(void **state) {
+  (void)state;
+  static const adv_point leaf[] = {
+      {5000, 15, 0.895}, {5000, 20, 0.913}, {5000, 25, 0.913}, {5000, 30, 0.921},
+      {5000, 40, 0.930}, {6000, 15, 0.853}, {6000, 20, 0.899}, {6000, 25, 0.903},
+      {6000, 30, 0.912}, {6000, 40, 0.930}, {7000, 15, 0.839}, {7000, 20, 0.881},
+      {7000, 25, 0.886}, {7000, 30, 0.912}, {7000, 40, 0.921}, {8000, 25, 0.899},
+      {8000, 30, 0.917}, {8000, 40, 0.921}};
+  const int n = (int)(sizeof leaf / sizeof leaf[0]);
+  hev_motor_params p;
+  bev_drive(&p, HEV_MOTOR_GENERIC_PMSM, 80e3, 280, 10390);
+  double g = params_gap(&p, leaf, n);
+  print_message("# generic PMSM vs ORNL 2012 Leaf at cruise: mean %+.4f\n", g);
+  assert_true(fabs(g) <= 0.02);
+  for (int i = 0; i < n; i++) assert_true(fabs(params_gap(&p, &leaf[i], 1)) <= 0.039);
 }
 
 /* Inverter loss with the phase current (inverter_loss current), by hand
@@ -748,6 +791,7 @@ int main(void) {
       cmocka_unit_test(test_generic_flux_min), cmocka_unit_test(test_generic_units),
       cmocka_unit_test(test_coastdown_open_circuit), cmocka_unit_test(test_inverter_current),
       cmocka_unit_test(test_generic_induction_advisor),
+      cmocka_unit_test(test_generic_pmsm_leaf_cruise),
       cmocka_unit_test(test_torque_for_elec), cmocka_unit_test(test_search_vs_gsl),
       cmocka_unit_test(test_dc),              cmocka_unit_test(test_spin_loss),
       cmocka_unit_test(test_rejects),         cmocka_unit_test(test_thermal),         cmocka_unit_test(test_write_map),
