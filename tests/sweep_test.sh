@@ -142,3 +142,14 @@ echo "not a database" > "$tmp/text.sqlite"
 expect_refused "missing --db" "--db FILE missing" $args
 expect_refused "missing --param" "--param KEY" midsize-bev --cycle nycc $db
 expect_refused "unknown option" "unknown option" $args $db --frobnicate
+
+# Batched BEV lanes (src/sim/batch_bev.c, docs/sweeps.md) against the scalar
+# sweep (HEVSIM_SWEEP_SCALAR=1): the same rows byte for byte, with lanes
+# handed back to hev_sim_run (US06: regeneration at the 50 kW charge limit),
+# a part-filled last group of lanes and 2 threads.
+lp="--cycle udds --cycle us06 --param body.mass_kg=1401.7:1797.3:43.1 --param battery.capacity_Ah=47.3,58.9 --param aux.power_kW=0.217,1.43"
+"$bin" sweep midsize-bev $lp --threads 2 --db "$tmp/l1.sqlite" --csv "$tmp/l1.csv" > /dev/null 2>&1
+check $? "sweep in lanes (mass, capacity, accessories; UDDS and US06)"
+HEVSIM_SWEEP_SCALAR=1 "$bin" sweep midsize-bev $lp --db "$tmp/l2.sqlite" --csv "$tmp/l2.csv" > /dev/null 2>&1
+check $? "the same sweep, scalar"
+[ "$(wc -l < "$tmp/l1.csv")" = 41 ] && cmp -s "$tmp/l1.csv" "$tmp/l2.csv"; check $? "lanes: 40 rows equal to the scalar sweep's"

@@ -423,61 +423,70 @@ static void put(char *dst, size_t size, const char *a, const char *b, const char
   dst[len] = '\0';
 }
 
-static void failed(hev_sweep_result *r, const char *a, const char *b, const char *c) {
+void hev__sweep_failed(hev_sweep_result *r, const char *a, const char *b, const char *c) {
   if (!r->ok) return; /* keep the first reason */
   r->ok = 0;
   r->reason[0] = '\0';
   put(r->reason, sizeof r->reason, a, b, c);
 }
 
-static int set_inputs(const hev_sweep *s, hev_vehicle_params *w, hev_sweep_result *r) {
-  hev_err e;
+int hev__sweep_set_inputs(const hev_sweep *s, hev_vehicle_params *w, hev_sweep_result *r) {
   *w = *s->base;
+  return hev__sweep_apply_inputs(s, w, r);
+}
+
+int hev__sweep_apply_inputs(const hev_sweep *s, hev_vehicle_params *w, hev_sweep_result *r) {
+  hev_err e;
   for (int d = 0; d < s->npar; d++) {
     char a[HEV_SWEEP_KEY_MAX + 40];
     snprintf(a, sizeof a, "%s=%.17g", s->par[d].key, r->x[d]);
-    if (hev_vehicle_apply(w, a, &e)) return failed(r, e.msg, "", ""), HEV_EINVAL;
+    if (hev_vehicle_apply(w, a, &e)) return hev__sweep_failed(r, e.msg, "", ""), HEV_EINVAL;
   }
-  if (hev_vehicle_check(w, &e)) return failed(r, "infeasible: ", e.msg, ""), HEV_EINFEASIBLE;
+  if (hev_vehicle_check(w, &e)) return hev__sweep_failed(r, "infeasible: ", e.msg, ""), HEV_EINFEASIBLE;
   return HEV_OK;
+}
+
+void hev__sweep_cycle_result(const hev_sweep *s, int c, const hev_summary *sum,
+                             hev_sweep_result *r) {
+  hev_sweep_figures(sum, r->fig[c]);
+  r->have[c] = 1;
+  double miss = r->fig[c][HEV_FIG_MISS_MAX_KMH];
+  if (miss > s->max_miss_kmh) {
+    char m[64];
+    snprintf(m, sizeof m, "%.3g km/h > %.3g km/h", miss, s->max_miss_kmh);
+    hev__sweep_failed(r, s->cyc[c]->name, ": trace miss ", m);
+  }
 }
 
 static void run_cycles(const hev_sweep *s, hev_sim *sim, hev_sweep_result *r) {
   for (int c = 0; c < s->ncyc; c++) {
     hev_summary sum;
     if (hev_sim_run(sim, s->cyc[c], &sum)) {
-      failed(r, s->cyc[c]->name, ": ", hev_sim_errmsg(sim));
+      hev__sweep_failed(r, s->cyc[c]->name, ": ", hev_sim_errmsg(sim));
       continue;
     }
-    hev_sweep_figures(&sum, r->fig[c]);
-    r->have[c] = 1;
-    double miss = r->fig[c][HEV_FIG_MISS_MAX_KMH];
-    if (miss > s->max_miss_kmh) {
-      char m[64];
-      snprintf(m, sizeof m, "%.3g km/h > %.3g km/h", miss, s->max_miss_kmh);
-      failed(r, s->cyc[c]->name, ": trace miss ", m);
-    }
+    hev__sweep_cycle_result(s, c, &sum, r);
   }
 }
 
 /* Run `index` on the thread's simulator *sim: made on the first run, given
  * each further design point's vehicle (hev_sim_set_vehicle keeps its memory
  * and, when only body keys change, the powertrain). */
-static void eval_on(const hev_sweep *s, long index, hev_vehicle_params *w, hev_sim **sim,
-                    hev_sweep_result *r) {
+void hev__sweep_eval_on(const hev_sweep *s, long index, hev_vehicle_params *w, hev_sim **sim,
+                        hev_sweep_result *r) {
   memset(r, 0, sizeof *r);
   r->index = index;
   r->ok = 1;
   if (hev_sweep_point(s, index, r->x)) {
-    failed(r, "run index not in the sweep", "", "");
+    hev__sweep_failed(r, "run index not in the sweep", "", "");
     return;
   }
-  if (set_inputs(s, w, r)) return;
+  if (hev__sweep_set_inputs(s, w, r)) return;
   hev_err e;
   /* set_inputs has just checked w: the thread's simulator does not again. */
   int rc = *sim ? hev__sim_set_vehicle_checked(*sim, w, &e) : hev_sim_new(w, NULL, sim, &e);
   if (rc) {
-    failed(r, "simulator: ", e.msg, "");
+    hev__sweep_failed(r, "simulator: ", e.msg, "");
     hev_sim_free(*sim);
     *sim = NULL;
     return;
@@ -487,13 +496,21 @@ static void eval_on(const hev_sweep *s, long index, hev_vehicle_params *w, hev_s
 
 void hev_sweep_eval(const hev_sweep *s, long index, hev_vehicle_params *w, hev_sweep_result *r) {
   hev_sim *sim = NULL;
-  eval_on(s, index, w, &sim, r);
+  hev__sweep_eval_on(s, index, w, &sim, r);
   hev_sim_free(sim);
+}
+
+/* The runs of one scheduled item: a group of lanes (b) or one run. */
+static void item(const hev_sweep *s, hev__bbev *b, const long *idx, int n, hev_vehicle_params *w,
+                 hev_sim **sim, hev_sweep_result *out) {
+  if (b) hev__sweep_lanes_chunk(s, b, idx, n, w, sim, out);
+  else hev__sweep_eval_on(s, idx[0], w, sim, out);
 }
 
 int hev_sweep_compute(const hev_sweep *s, const long *idx, int n, int threads,
                       hev_sweep_result *out, hev_err *e) {
-  int nomem = 0;
+  int nomem = 0, lanes = hev__sweep_lanes_cover(s), step = lanes ? HEV_BBEV_LANES : 1;
+  int items = (n + step - 1) / step;
 #ifdef _OPENMP
   if (threads <= 0) threads = omp_get_max_threads();
 #pragma omp parallel num_threads(threads) reduction(| : nomem)
@@ -503,16 +520,22 @@ int hev_sweep_compute(const hev_sweep *s, const long *idx, int n, int threads,
   {
     hev_vehicle_params *w = malloc(sizeof *w);
     hev_sim *sim = NULL; /* one per thread, reused across its runs */
-    nomem = !w;
+    hev__bbev *b = NULL; /* the thread's lanes */
+    nomem = !w || (lanes && hev__bbev_new(s->base, &b, NULL));
+    if (w && b) *w = *s->base; /* once: the lanes restore only what their keys write */
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
-    for (int i = 0; i < n; i++) {
-      if (w) eval_on(s, idx[i], w, &sim, &out[i]);
-      else out[i].index = -1;
+    for (int k = 0; k < items; k++) {
+      int off = k * step, m = n - off < step ? n - off : step;
+      if (!nomem) item(s, b, idx + off, m, w, &sim, out + off);
+      else
+        for (int i = 0; i < m; i++) out[off + i].index = -1;
     }
+    hev__bbev_free(b);
     hev_sim_free(sim);
     free(w);
   }
-  return nomem ? hev_error_set(e, HEV_ENOMEM, "out of memory (a thread's vehicle copy)") : HEV_OK;
+  return nomem ? hev_error_set(e, HEV_ENOMEM, "out of memory (a thread's vehicle or lanes)")
+               : HEV_OK;
 }

@@ -42,6 +42,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "component/component_views.h"
 #include "hevsim/units.h"
 
 #define AS_PER_AH 3600.0    /* coulombs per ampere-hour */
@@ -850,4 +851,15 @@ int hev_battery_step_power(hev_battery *b, double power_W, double dt_s, hev_batt
   advance(b, &m->L, ln, i, dt_s, out);
   out->clipped = clipped;
   return clipped ? HEV_ELIMIT : HEV_OK;
+}
+
+int hev__battery_view_of(const hev_battery *b, hev__battery_view *v) {
+  const hev_battery_params *p = &b->p;
+  if (!b->simple || p->peukert_k != 1 || p->thermal) return 0;
+  *v = (hev__battery_view){.e_V = p->ocv_V, .r_ohm = p->r0_ohm, .ns = b->ns, .np = b->np,
+                           .ncell = b->ncell, .q_As = b->q_As, .ilim_dis_A = b->ilim_const[0],
+                           .ilim_chg_A = b->ilim_const[1], .soc_min = p->soc_min,
+                           .soc_max = p->soc_max, .coulombic_eff = p->coulombic_eff,
+                           .soc_init = p->soc_init};
+  return 1;
 }

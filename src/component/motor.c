@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "hevsim/csv.h"
+#include "component/component_views.h"
 #include "hevsim/units.h"
 
 #define NW HEV_MOTOR_GRID_NW
@@ -721,4 +722,14 @@ int hev_motor_write_map(const hev_motor *m, FILE *f, int nspeed, int ntorque, he
     }
   }
   return hev_error_stream(f, "motor map", e); /* names the file and the reason */
+}
+
+int hev__motor_view_of(const hev_motor *m, hev__motor_view *v) {
+  if (m->p.model == HEV_MOTOR_DC) return 0;
+  *v = (hev__motor_view){.loss_W = m->loss_W, .nw = NW, .nt = NT, .t_mot = m->t_mot,
+                         .pe_mot = m->pe_mot, .t_gen = m->t_gen, .pe_gen = m->pe_gen,
+                         .w_max = m->w_max, .w_lim = m->w_lim, .t_grid = m->t_grid,
+                         .inv_dw = m->inv_dw, .inv_dt = m->inv_dt, .inv_mot_f = m->inv_mot_f,
+                         .inv_gen_f = m->inv_gen_f, .inv_w_base = m->inv_w_base};
+  return 1;
 }

@@ -1,0 +1,37 @@
+/* Read-only views of a motor's loss grid and a simple battery's constants,
+ * for steppers that evaluate them outside their modules with the same
+ * operations (src/sim/batch_bev.c: design points in lanes). Internal. */
+#ifndef HEVSIM_COMPONENT_VIEWS_H
+#define HEVSIM_COMPONENT_VIEWS_H
+
+#include "hevsim/battery.h"
+#include "hevsim/motor.h"
+
+/* A grid-loss motor (map or generic): envelope and bilinear loss grid as
+ * motor.c's tmax_of/tmin_of/grid_loss/inverter_loss_W read them. */
+typedef struct hev__motor_view {
+  const double *loss_W; /* loss_W[i * nt + j], w = i dw, T = -t_grid + j dt */
+  int nw, nt;
+  double t_mot, pe_mot, t_gen, pe_gen, w_max, w_lim;
+  double t_grid, inv_dw, inv_dt;
+  double inv_mot_f, inv_gen_f, inv_w_base;
+} hev__motor_view;
+
+/* Fill *v; 0 for a DC machine (closed-form loss, no grid), else 1. The view
+ * points into m: valid while m lives and its power cap is not changed. */
+int hev__motor_view_of(const hev_motor *m, hev__motor_view *v);
+
+/* A simple battery (rint, constant OCV and R0, no Arrhenius term): the line
+ * E - R i of every state, and i_bound's state-independent terms. */
+typedef struct hev__battery_view {
+  double e_V, r_ohm;       /* cell */
+  double ns, np, ncell, q_As;
+  double ilim_dis_A, ilim_chg_A; /* ilim_const[0], [1] */
+  double soc_min, soc_max, coulombic_eff, soc_init;
+} hev__battery_view;
+
+/* Fill *v; 0 when b is not simple or has Peukert (k != 1) or the thermal
+ * model, else 1. */
+int hev__battery_view_of(const hev_battery *b, hev__battery_view *v);
+
+#endif
