@@ -184,6 +184,45 @@ for p in hwfet us06 sc03 cold-ftp; do
   check "$p on a power-split hybrid runs and its audit closes" $?
 done
 
+# 40 CFR 1066.840(a): "Perform the HFET immediately following the FTP"; more than 3 h after it, one
+# UDDS preconditions. A ratings-path 6-speed automatic (cold transmission, thermal.gearbox_model):
+# the prep starts with the FTP-75's end state (coolant and oil as its last bag ended), and the
+# warmer the oil at the prep, the less fuel: hot gearbox > after the FTP > after one UDDS from soak
+"$hevsim" vehicles new conventional --set ratings.transmission=at --set ratings.gears=6 \
+  --set ratings.mass_kg=1588 --set ratings.engine_power_kW=132 --set ratings.displacement_L=2.0 \
+  --set ratings.road_load=epa --set ratings.a_N=133.4 --set ratings.b_N_per_mps=2.07 \
+  --set ratings.c_N_per_mps2=0.418 > "$tmp/at6.yaml" 2> /dev/null &&
+"$hevsim" test ftp75 "$tmp/at6.yaml" --json > "$tmp/f.json" &&
+"$hevsim" test hwfet "$tmp/at6.yaml" --json > "$tmp/h.json" &&
+"$hevsim" test hwfet "$tmp/at6.yaml" --hfet-after udds --json > "$tmp/hu.json" &&
+"$hevsim" test hwfet "$tmp/at6.yaml" --set thermal.gearbox_model=false --json > "$tmp/hh.json" &&
+python3 - "$tmp/f.json" "$tmp/h.json" "$tmp/hu.json" "$tmp/hh.json" <<'PY'
+import json, sys
+f, h, u, hot = (json.load(open(a)) for a in sys.argv[1:])
+last = f["phases"][-1]
+assert h["preconditioning"] == "ftp75" and u["preconditioning"] == "udds", (h["preconditioning"], u["preconditioning"])
+assert abs(h["prep_gearbox_C_start"] - last["gearbox_C_end"]) < 1e-9, (h["prep_gearbox_C_start"], last["gearbox_C_end"])
+assert abs(h["prep_engine_C_start"] - last["engine_C_end"]) < 1e-9
+assert u["prep_gearbox_C_start"] < h["prep_gearbox_C_start"]
+assert h["phases"][0]["gearbox_C_start"] > u["phases"][0]["gearbox_C_start"] > 25
+assert hot["hwfet_mpg"] > h["hwfet_mpg"] > u["hwfet_mpg"], (hot["hwfet_mpg"], h["hwfet_mpg"], u["hwfet_mpg"])
+assert [p["name"] for p in h["phases"]] == ["hwfet"] and h["soak_s"] == 15
+assert h["residual_max_J"] < 1e-3 and u["residual_max_J"] < 1e-3
+PY
+check "hwfet after the FTP-75 (40 CFR 1066.840(a)): the prep starts with the FTP's end state; hot > after FTP > after one UDDS from soak" $?
+
+"$hevsim" test hwfet midsize-sedan --hfet-after ftp75 > /dev/null 2> "$tmp/err"
+[ $? -eq 2 ] && grep -q -- "--hfet-after 'ftp75': expected ftp or udds" "$tmp/err"
+check "an unknown --hfet-after is a usage error (exit 2)" $?
+
+"$hevsim" test hwfet midsize-sedan --no-thermal --json > "$tmp/n.json" &&
+"$hevsim" run midsize-sedan --cycle hwfet --json > "$tmp/u.json" &&
+python3 -c "
+import json; t=json.load(open('$tmp/n.json')); u=json.load(open('$tmp/u.json'))
+assert t['preconditioning'] == 'none' and t['prep_engine_C_start'] is None
+assert abs(t['hwfet_mpg']-u['fuel_economy_mpg']) < 1e-9*u['fuel_economy_mpg'], (t['hwfet_mpg'],u['fuel_economy_mpg'])"
+check "--no-thermal hwfet: no preconditioning, the measured run is the hot HWFET of 'hevsim run'" $?
+
 "$hevsim" test us06 midsize-sedan --json > "$tmp/u6.json" &&
 json "$tmp/u6.json" "d['us06_city_mpg'] > 0 and d['us06_highway_mpg'] > 0 and [p['name'] for p in d['phases']] == ['us06_city_a','us06_highway','us06_city_b']"
 check "us06 splits city (0-130 s, 495-600 s) and highway (130-495 s)" $?

@@ -282,19 +282,23 @@ check "vehicles new bev without motor power: refused naming ratings.motor_power_
 "$hevsim" keys ratings | grep -q '^ratings.engine_tech'
 check "keys ratings lists the ratings keys" $?
 # The oil-to-coolant heat exchanger (thermal.gearbox_warmer_W_per_K): without
-# it the HWFET procedure after its cold-started prep runs a part-cold
-# automatic (more than 1 % below the hot run), with it the oil is hot by the
-# test and the procedure is the hot run within 0.01 %; refused on a CVT.
+# it the HWFET procedure (after the FTP-75, 40 CFR 1066.840(a)) runs a
+# part-cold automatic, colder still when one UDDS from the soak precedes the
+# prep (--hfet-after udds, the HFET more than 3 h after the FTP); with it the
+# oil is hot by the test and the procedure is the hot run within 0.01 %
+# (here 55.06 hot, 54.81 after the FTP, 54.67 after the UDDS; 54.30 when the
+# prep started from the overnight soak, before 2026-12-22).
 "$hevsim" run "$tmp/m3.yaml" --cycle hwfet --json > "$tmp/hot.json" &&
   "$hevsim" test hwfet "$tmp/m3.yaml" --json > "$tmp/cold.json" &&
+  "$hevsim" test hwfet "$tmp/m3.yaml" --hfet-after udds --json > "$tmp/colder.json" &&
   "$hevsim" test hwfet "$tmp/m3.yaml" --set thermal.gearbox_warmer_W_per_K=100 --json > "$tmp/warm.json" &&
-  python3 - "$tmp/hot.json" "$tmp/cold.json" "$tmp/warm.json" <<'EOF'
+  python3 - "$tmp/hot.json" "$tmp/cold.json" "$tmp/colder.json" "$tmp/warm.json" <<'EOF'
 import json, sys
 hot = json.load(open(sys.argv[1]))["fuel_economy_mpg"]
-cold, warm = (json.load(open(p))["hwfet_mpg"] for p in sys.argv[2:])
-sys.exit(0 if cold < 0.99 * hot and abs(warm / hot - 1) < 1e-4 else 1)
+cold, colder, warm = (json.load(open(p))["hwfet_mpg"] for p in sys.argv[2:])
+sys.exit(0 if colder < 0.999 * cold and cold < 0.999 * hot and abs(warm / hot - 1) < 1e-4 else 1)
 EOF
-check "test hwfet: part-cold automatic without the gearbox warmer, the hot run with it" $?
+check "test hwfet: part-cold automatic without the gearbox warmer (colder after one UDDS than after the FTP), the hot run with it" $?
 "$hevsim" vehicles new conventional --set ratings.mass_kg=1417.5 --set ratings.engine_power_kW=115.6 \
   --set ratings.transmission=cvt > "$tmp/cvt.yaml" &&
   "$hevsim" test hwfet "$tmp/cvt.yaml" --set thermal.gearbox_warmer_W_per_K=100 > /dev/null 2> "$tmp/err"

@@ -260,6 +260,9 @@ HEV_API const char *hev_run_errmsg(const hev_run *r);
  * of `hevsim test`, `label`, `validate`):
  *   thermal             1 (default) | 0: every phase starts hot (--no-thermal)
  *   charge_balance      1 (default) | 0: no SAE J1711 SOC iteration
+ *   hfet_after          ftp (default) | udds: what precedes the hwfet's prep run
+ *                       (40 CFR 1066.840(a): the FTP-75, or, more than 3 h after
+ *                       it, one UDDS from the soaked state; `test --hfet-after`)
  *   ambient_C           -40..50 (default: the procedure's, FTP 25, SC03 35, cold FTP -7)
  *   charger_efficiency  0.3..1, wall to battery (default: the vehicle's
  *                       battery.charger_efficiency, 0.86 unless its file says)

@@ -66,7 +66,18 @@ typedef struct hev_proc_options {
   double charger_efficiency; /* wall to battery for the range tests; 0 = battery.charger_efficiency */
   int max_cycles;       /* range tests stop (reported) after this many cycles (200) */
   hev_proc_trace *trace; /* NULL, or filled with the time history (zeroed first) */
+  int hfet_after;        /* hwfet: what precedes its prep run (HEV_HFET_AFTER_*; default FTP) */
 } hev_proc_options;
+
+/* What the HFET's prep run follows (40 CFR 1066.840(a): "Perform the HFET
+ * immediately following the FTP when this is practical. If the HFET
+ * procedure starts more than 3 hours after an FTP ..., operate it over one
+ * UDDS to precondition the vehicle"): the FTP-75 (bags 1-3, bag 4 for a
+ * vehicle with a battery and an engine), or, more than 3 hours after it, one
+ * UDDS from the overnight soak's state. HEV_HFET_AFTER_NONE in a result: no
+ * preconditioning was run (nothing thermal to warm: the engine thermal model
+ * off and no battery.thermal). */
+enum { HEV_HFET_AFTER_FTP, HEV_HFET_AFTER_UDDS, HEV_HFET_AFTER_NONE };
 
 hev_proc_options hev_proc_options_default(void);
 
@@ -107,6 +118,10 @@ typedef struct hev_proc_result {
   char vehicle[HEV_NAME_MAX];
   double ambient_K, soak_s;
   int thermal;
+  /* hwfet: what preceded the prep (HEV_HFET_AFTER_*) and the engine coolant
+     and transmission oil when the prep started (NAN: not modelled) */
+  int hfet_after;
+  double prep_engine_K_start, prep_gearbox_K_start;
   int nphases;
   hev_phase phase[HEV_PROC_PHASES_MAX];
   /* The headline figures, 0 where they do not apply. */

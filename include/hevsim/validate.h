@@ -50,6 +50,9 @@ typedef struct hev_val_row {
                               J1711 Appendix C regression, procedure.h), the slope; nec the raw NEC */
   double nec;
   double ac_compressor_W;  /* SC03 rows: the cabin model's mean compressor power (procedure.h) */
+  double gearbox_K_start;  /* Conv HWFET rows: transmission oil at the measured HFET's start (NAN:
+                              no thermal.gearbox_model), after the FTP-75 (procedure.h) */
+  double gearbox_fuel;     /* Conv HWFET rows: the cold transmission's share of the HFET's fuel */
   double road_Wh_per_km;   /* BEV rows: road load (aero + rolling + grade) at the wheels, simulated */
   double road_share;       /* BEV rows: road_Wh_per_km / measured wall energy (a wall-to-wheel
                               efficiency the measurement implies at least) */

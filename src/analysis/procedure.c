@@ -28,7 +28,8 @@ int hev_procedure_find(const char *name, int *proc, hev_err *e) {
 
 hev_proc_options hev_proc_options_default(void) {
   hev_proc_options o = {.ambient_K = NAN, .thermal = 1, .charge_balance = 1,
-                        .nec_tolerance = 0.01, .charger_efficiency = 0, .max_cycles = 200};
+                        .nec_tolerance = 0.01, .charger_efficiency = 0, .max_cycles = 200,
+                        .hfet_after = HEV_HFET_AFTER_FTP};
   return o;
 }
 
@@ -106,20 +107,56 @@ static int builtin(const char *name, hev_cycle **cy, hev_err *e) {
   return hev_cycle_builtin(name, cy, e);
 }
 
-/* Bag 3 is the first 505 s of the UDDS; bags 2 and 4 the rest. */
-static int ftp(proc_ctx *c, hev_proc_result *r, int bags4, hev_err *e) {
+/* The FTP's bags into out[0..3], named bag[0..3] (bag 3 is the first 505 s of
+ * the UDDS; bags 2 and 4 the rest), the 10 min key-off soak between bags 2
+ * and 3 (40 CFR 86.137). */
+#define FTP_SOAK_S 600.0
+static int ftp_bags(proc_ctx *c, int bags4, const char *const *bag, hev_phase *out, hev_err *e) {
   hev_cycle *udds;
   int rc = builtin("udds", &udds, e);
   if (rc) return rc;
-  static const char *const n12[] = {"bag1", "bag2"}, *const n34[] = {"bag3", "bag4"};
   double split[] = {505.0, udds->time_s[udds->n - 1]};
-  rc = proc_segment(c, udds, 2, split, n12, r->phase, e);
+  rc = proc_segment(c, udds, 2, split, bag, out, e);
   if (!rc) {
-    proc_soak(c, r->soak_s = 600.0);
-    rc = proc_segment(c, udds, bags4 ? 2 : 1, split, n34, r->phase + 2, e);
+    proc_soak(c, FTP_SOAK_S);
+    rc = proc_segment(c, udds, bags4 ? 2 : 1, split, bag + 2, out + 2, e);
   }
-  r->nphases = bags4 ? 4 : 3;
   hev_cycle_free(udds);
+  return rc;
+}
+
+static int ftp(proc_ctx *c, hev_proc_result *r, int bags4, hev_err *e) {
+  static const char *const n[] = {"bag1", "bag2", "bag3", "bag4"};
+  r->soak_s = FTP_SOAK_S;
+  r->nphases = bags4 ? 4 : 3;
+  return ftp_bags(c, bags4, n, r->phase, e);
+}
+
+/* What precedes the HFET's prep (procedure.h HEV_HFET_AFTER_*: 40 CFR
+ * 1066.840(a)), unmeasured: the FTP-75 as `ftp75` runs it, then the prep at
+ * once (the regulation says "immediately" and gives no time: no soak is
+ * modelled between them, the key-off and on restart the powertrain), or one
+ * UDDS from the overnight soak's state (more than 3 hours after the FTP:
+ * cooled to ambient, as the test's cold start has it). With nothing thermal
+ * to warm (engine thermal model off or no engine, no battery.thermal) none
+ * is run: it would only move the SOC, which the prep run resets. */
+static int hfet_precondition(proc_ctx *c, hev_proc_result *r, hev_err *e) {
+  static const char *const n[] = {"ftp_bag1", "ftp_bag2", "ftp_bag3", "ftp_bag4"};
+  hev_phase pre[HEV_PROC_PHASES_MAX];
+  int rc = HEV_OK, warm = (c->has_engine && c->model.p.engine_model) || c->battery_thermal;
+  r->hfet_after = warm ? c->hfet_after : HEV_HFET_AFTER_NONE;
+  if (r->hfet_after == HEV_HFET_AFTER_FTP) rc = ftp_bags(c, is_hybrid(c), n, pre, e);
+  if (r->hfet_after == HEV_HFET_AFTER_UDDS) {
+    hev_cycle *udds;
+    static const char *const u[] = {"udds_precondition"};
+    if (!(rc = builtin("udds", &udds, e))) {
+      double end = udds->time_s[udds->n - 1];
+      rc = proc_segment(c, udds, 1, &end, u, pre, e);
+      hev_cycle_free(udds);
+    }
+  }
+  r->prep_engine_K_start = c->has_engine && c->model.p.engine_model ? c->th.engine_K : (double)NAN;
+  r->prep_gearbox_K_start = c->gearbox_cold ? c->th.gearbox_K : (double)NAN;
   return rc;
 }
 
@@ -365,7 +402,8 @@ static int run_once(proc_ctx *c, int proc, hev_proc_result *r, hev_err *e) {
     static const char *const n[] = {"hwfet"};
     double s[] = {765.0};
     climate(c, 0);
-    return prepped(c, r, "hwfet", 1, s, n, 15.0, e);
+    int rc = hfet_precondition(c, r, e);
+    return rc ? rc : prepped(c, r, "hwfet", 1, s, n, 15.0, e); /* 1066.840(b): 15 s idle */
   }
   case HEV_PROC_US06: {
     static const char *const n[] = {"us06_city_a", "us06_highway", "us06_city_b"};
@@ -471,6 +509,7 @@ int proc_attempt(const hev_vehicle_params *v, int proc, const hev_proc_options *
     if (!isnan(soc0)) c.soc = soc0;
     c.soc_test = soc_test;
     c.max_cycles = o->max_cycles;
+    c.hfet_after = o->hfet_after;
     /* 0: the vehicle's battery.charger_efficiency (battery.c: INL AVTA
        level-2 tests, 0.86), the one default of run, test, label, validate */
     c.charger_eff = o->charger_efficiency > 0 ? o->charger_efficiency : v->battery.charger_efficiency;
@@ -491,6 +530,8 @@ int hev_procedure_run(const hev_vehicle_params *v, int proc, const hev_proc_opti
   if (!o) o = &def;
   memset(r, 0, sizeof *r);
   r->nec_soc_test = NAN;
+  r->hfet_after = HEV_HFET_AFTER_NONE;
+  r->prep_engine_K_start = r->prep_gearbox_K_start = NAN;
   if (proc < 0 || proc >= HEV_PROC_N)
     return hev_error_set(e, HEV_EINVAL, "procedure %d: unknown", proc);
   r->procedure = proc;
@@ -506,6 +547,9 @@ int hev_procedure_run(const hev_vehicle_params *v, int proc, const hev_proc_opti
   if (!(o->charger_efficiency >= 0 && o->charger_efficiency <= 1))
     return hev_error_set(e, HEV_EINVAL, "charger efficiency %g: expected in (0, 1] (0: the battery's)",
                          o->charger_efficiency);
+  if (o->hfet_after != HEV_HFET_AFTER_FTP && o->hfet_after != HEV_HFET_AFTER_UDDS)
+    return hev_error_set(e, HEV_EINVAL, "hfet_after %d: expected HEV_HFET_AFTER_FTP or "
+                         "HEV_HFET_AFTER_UDDS (40 CFR 1066.840(a))", o->hfet_after);
   if (o->max_cycles < 1 || o->max_cycles > 1000)
     return hev_error_set(e, HEV_EINVAL, "max_cycles %d: expected 1 to 1000", o->max_cycles);
   /* The procedures rate fuel (mpg) and battery electricity from the wall

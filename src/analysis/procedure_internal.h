@@ -53,6 +53,7 @@ typedef struct proc_ctx {
      (cd_wait_engine); the distance driven before it (all-electric range) */
   int cd_wait_engine, engine_started;
   double driven_m, engine_start_m; /* engine_start_m NAN until the first start */
+  int hfet_after;        /* hwfet: HEV_HFET_AFTER_FTP or _UDDS (hev_proc_options) */
 } proc_ctx;
 
 int proc_ctx_init(proc_ctx *c, const hev_vehicle_params *v, double ambient_K, int thermal,

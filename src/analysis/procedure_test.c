@@ -561,6 +561,10 @@ static void test_bad_input(void **state) {
   assert_non_null(strstr(e.msg, "ambient"));
   o.ambient_K = NAN;
   HEV_CHECK_RC(hev_procedure_run(v, HEV_PROC_N, &o, r, &e), HEV_EINVAL);
+  o.hfet_after = HEV_HFET_AFTER_NONE; /* a result's value, not an option */
+  HEV_CHECK_RC(hev_procedure_run(v, HEV_PROC_HWFET, &o, r, &e), HEV_EINVAL);
+  assert_non_null(strstr(e.msg, "hfet_after"));
+  o.hfet_after = HEV_HFET_AFTER_FTP;
   free(v);
   v = load("fuelcell-car"); /* hydrogen is neither fuel nor wall electricity */
   for (int q = 0; q < HEV_PROC_N; q++) {

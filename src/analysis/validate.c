@@ -70,14 +70,24 @@ static const char *sim_cycle_of(const char *cycle) {
  * soak, 0.43/0.57 composite of 40 CFR 600.113; hybrids charge-balanced to
  * SAE J1711's net-energy tolerance), compared with the measured composite
  * (results.csv l_per_100km = 235.2146 / the reported FTP value). */
-static int simulate_ftp75(const hev_vehicle_params *v, hev_val_row *w, hev_err *e) {
+/* A fuel vehicle's row through procedure `proc` with the default options:
+ * the trace miss and the simulated L/100 km; `what` names it when it burnt
+ * no fuel. */
+static int proc_row(const hev_vehicle_params *v, int proc, const char *what, hev_proc_result *r,
+                    hev_val_row *w, hev_err *e) {
   hev_proc_options o = hev_proc_options_default();
-  hev_proc_result r;
-  int rc = hev_procedure_run(v, HEV_PROC_FTP75, &o, &r, e);
+  int rc = hev_procedure_run(v, proc, &o, r, e);
   if (rc) return rc;
-  if (!(r.result_mpg > 0)) return hev_error_set(e, HEV_ERANGE, "FTP-75 composite has no fuel");
-  w->miss_max_mps = r.miss_max_mps;
-  w->simulated = L100_PER_MPG / r.result_mpg;
+  if (!(r->result_mpg > 0)) return hev_error_set(e, HEV_ERANGE, "%s has no fuel", what);
+  w->miss_max_mps = r->miss_max_mps;
+  w->simulated = L100_PER_MPG / r->result_mpg;
+  return HEV_OK;
+}
+
+static int simulate_ftp75(const hev_vehicle_params *v, hev_val_row *w, hev_err *e) {
+  hev_proc_result r;
+  int rc = proc_row(v, HEV_PROC_FTP75, "FTP-75 composite", &r, w, e);
+  if (rc) return rc;
   w->cold_penalty = r.cold_penalty;
   w->nbags = r.nphases < 4 ? r.nphases : 4;
   for (int i = 0; i < w->nbags; i++) w->bag_mpg[i] = r.phase[i].mpg;
@@ -111,6 +121,24 @@ static int simulate_sc03(const hev_vehicle_params *v, int cls, hev_val_row *w, h
   }
   if (!(r.result_mpg > 0)) return hev_error_set(e, HEV_ERANGE, "SC03 has no fuel");
   w->simulated = L100_PER_MPG / r.result_mpg;
+  return HEV_OK;
+}
+
+/* A conventional car's HWFET row: the HFET as 'hevsim test hwfet' runs it
+ * (40 CFR 1066.840: right after the FTP-75, a prep HFET, 15 s, the measured
+ * HFET), so the cold transmission of a stepped gearbox (thermal.gearbox_model)
+ * starts the measured run as warm as the laboratory's sequence leaves it; the
+ * hot run had it at its hot 80 C oil. Hybrids' HWFET rows stay the hot
+ * charge-sustained run below: their engine is warm after the prep either way
+ * and they have no cold gearbox model, so the procedure would change only the
+ * charge balance's method (docs/procedures.md, "The HFET after the FTP"). */
+static int simulate_hwfet(const hev_vehicle_params *v, hev_val_row *w, hev_err *e) {
+  hev_proc_result r;
+  int rc = proc_row(v, HEV_PROC_HWFET, "HWFET", &r, w, e);
+  if (rc) return rc;
+  w->gearbox_K_start = r.phase[0].gearbox_K_start;
+  w->gearbox_fuel = r.phase[0].sum.audit.fuel_J > 0
+                        ? r.phase[0].gearbox_fuel_J / r.phase[0].sum.audit.fuel_J : 0.0;
   return HEV_OK;
 }
 
@@ -176,6 +204,7 @@ static int simulate(const hev_vehicle_params *v0, int cls, hev_val_row *w, doubl
                     hev_err *e) {
   if (!strcmp(w->cycle, "FTP75") && cls != HEV_VAL_BEV) return simulate_ftp75(v0, w, e);
   if (!strcmp(w->cycle, "SC03")) return simulate_sc03(v0, cls, w, e);
+  if (!strcmp(w->cycle, "HWFET") && cls == HEV_VAL_CONV) return simulate_hwfet(v0, w, e);
   const hev_vehicle_params *v = v0;
   hev_cycle *c;
   int rc = hev_cycle_builtin(w->sim_cycle, &c, e);
@@ -224,6 +253,12 @@ static void note_of(hev_val_row *w, int cls) {
     snprintf(w->note, sizeof w->note, "SC03 procedure (prep, 10 min sun soak, cabin A/C: mean "
              "compressor %.2f kW)%s", w->ac_compressor_W / 1e3,
              hybrid ? charge_note(w, cb, sizeof cb) : "");
+  else if (!strcmp(w->cycle, "HWFET") && cls == HEV_VAL_CONV && isfinite(w->gearbox_K_start))
+    snprintf(w->note, sizeof w->note, "HFET procedure after the FTP-75 (40 CFR 1066.840(a)): "
+             "transmission oil %.1f C at the measured run's start, cold-gearbox fuel %.2f %%",
+             w->gearbox_K_start - 273.15, 100 * w->gearbox_fuel);
+  else if (!strcmp(w->cycle, "HWFET") && cls == HEV_VAL_CONV)
+    snprintf(w->note, sizeof w->note, "HFET procedure after the FTP-75 (40 CFR 1066.840(a))");
   else if (cls == HEV_VAL_BEV && w->stored_per_dc > 0)
     snprintf(w->note, sizeof w->note, "AC at the wall: the cycle's DC energy x the J1634 MCT's "
              "stored/DC %.4f / battery.charger_efficiency; road load %.0f %% of the measured wall "

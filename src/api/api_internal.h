@@ -58,6 +58,7 @@ typedef struct api_options {
   int grid_coarse; /* DP coarse-to-fine SOC points, 0: off */
   double dt_s, soc, ecms_s, ecms_kp;
   int thermal, charge_balance, max_cycles; /* test procedures */
+  int hfet_after;                          /* hwfet: HEV_HFET_AFTER_FTP (0) or _UDDS (1) */
   double ambient_C, charger;               /* NAN: the procedure's / command's default */
   double ctf_N, tts_kmh;                   /* perf: constant force (NAN: none), time to speed (0: none) */
   int ngrade;                              /* perf: grade speeds given (-1: the default ones) */

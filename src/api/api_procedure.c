@@ -44,6 +44,7 @@ static hev_proc_options proc_options(const hev_run *r) {
   hev_proc_options o = hev_proc_options_default();
   o.thermal = r->o.thermal;
   o.charge_balance = r->o.charge_balance;
+  o.hfet_after = r->o.hfet_after;
   if (!isnan(r->o.ambient_C)) o.ambient_K = r->o.ambient_C + 273.15;
   if (!isnan(r->o.charger)) o.charger_efficiency = r->o.charger;
   o.max_cycles = r->o.max_cycles;

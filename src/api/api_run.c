@@ -159,6 +159,7 @@ static int validate_set(hev_run *r, const char *value, api_options *o) {
 int hev_run_set_option(hev_run *r, const char *name, const char *value) {
   static const char *const modes[] = {"backward", "forward", NULL};
   static const char *const strategies[] = {"rule", "ecms", "dp", NULL};
+  static const char *const hfet_after[] = {"ftp", "udds", NULL}; /* HEV_HFET_AFTER_* order */
   if (!r) return HEV_EINVAL;
   hev_error_clear(&r->err);
   if (!name || !value) return hev_error_set(&r->err, HEV_EINVAL, "run option: no name or value");
@@ -179,6 +180,7 @@ int hev_run_set_option(hev_run *r, const char *name, const char *value) {
   if (!strcmp(name, "adhesion_limit")) return flag(r, name, value, &o->adhesion);
   if (!strcmp(name, "thermal")) return flag(r, name, value, &o->thermal);
   if (!strcmp(name, "charge_balance")) return flag(r, name, value, &o->charge_balance);
+  if (!strcmp(name, "hfet_after")) return word(r, name, value, hfet_after, &o->hfet_after);
   if (!strcmp(name, "ambient_C")) return number(r, name, value, -40, 50, &o->ambient_C);
   if (!strcmp(name, "charger_efficiency")) return number(r, name, value, 0.3, 1, &o->charger);
   if (!strcmp(name, "max_cycles")) return integer(r, name, value, 1, 1000, &o->max_cycles);
@@ -214,7 +216,7 @@ int hev_run_set_option(hev_run *r, const char *name, const char *value) {
   return hev_error_set(&r->err, HEV_EINVAL,
                        "unknown run option '%s' (mode, strategy, dt_s, soc_initial, history, stride, "
                        "charge_sustain, grid, grid_coarse, ecms_s, ecms_kp, ecms_tune, slip, adhesion_limit, "
-                       "thermal, charge_balance, ambient_C, charger_efficiency, max_cycles, "
+                       "thermal, charge_balance, hfet_after, ambient_C, charger_efficiency, max_cycles, "
                        "grade_speeds, constant_force_N, time_to_speed_kmh, maximize, algorithm, maxeval, "
                        "xtol, quick, table5, threads, normalize, along, bus_voltage_V, v1_V, v2_V, map_points, set)", name);
 }

@@ -9,7 +9,7 @@
 
 #include "cli/cli_base.h"
 
-enum { O_AMBIENT = 256, O_NOTHERM, O_NOCB, O_CHARGER, O_MAXCYC, O_PLOT };
+enum { O_AMBIENT = 256, O_NOTHERM, O_NOCB, O_CHARGER, O_MAXCYC, O_PLOT, O_HFET };
 static const cli_opt test_opts[] = {
     {"json", 'j', NULL, 0, "print the result as one JSON object", NULL},
     {"out", 'o', "DIR", CLI_DIR, "write DIR/test.json", NULL},
@@ -18,6 +18,8 @@ static const cli_opt test_opts[] = {
     {"no-thermal", O_NOTHERM, NULL, 0, "every phase starts hot (engine warm, catalyst lit): the hot-run result of "
      "'hevsim run'", NULL},
     {"no-charge-balance", O_NOCB, NULL, 0, "run hybrids once from battery.soc_init", NULL},
+    {"hfet-after", O_HFET, "ftp|udds", 0, "hwfet: what precedes the prep run (40 CFR 1066.840(a)): ftp "
+     "(default), the FTP-75 right before; udds, more than 3 h after the FTP: one UDDS from the soaked state", NULL},
     {"charger-efficiency", O_CHARGER, "X", 0, "wall to battery for the range tests (default: battery.charger_efficiency)", NULL},
     {"max-cycles", O_MAXCYC, "N", 0, "range tests stop after N cycles (default 200)", NULL},
     {"plot", O_PLOT, NULL, 0, "with --out: DIR/test_overview.png and .svg: speed with the phase (bag) "
@@ -33,7 +35,13 @@ const cli_command cli_cmd_test = {
     "            (505 s); vehicles with a battery and an engine run bag 4 (the\n"
     "            stabilised phase again). Composite 1/(0.43/cold + 0.57/hot)\n"
     "            with cold = bags 1+2, hot = bags 3+2 (3+4), 40 CFR 600.113\n"
-    "  hwfet     highway test: a prep run, then the measured run\n"
+    "  hwfet     highway test (40 CFR 1066.840): the FTP-75 (unmeasured; it\n"
+    "            warms the car as the laboratory's HFET \"immediately following\n"
+    "            the FTP\"), a prep HFET, 15 s idle, the measured HFET;\n"
+    "            --hfet-after udds: one UDDS from the soaked state instead of\n"
+    "            the FTP (the HFET more than 3 h after the FTP); with nothing\n"
+    "            thermal to warm (--no-thermal, no battery.thermal) no\n"
+    "            preconditioning is run\n"
     "  us06      after a prep run; city = 0-130 s and 495-600 s, highway =\n"
     "            130-495 s (40 CFR 600.114)\n"
     "  sc03      35 C, 40 % RH, 850 W/m2 of sun: a prep with A/C off, a 10 min\n"
@@ -87,7 +95,9 @@ const cli_command cli_cmd_test = {
     "vehicle is refused by every procedure (exit 1): they rate fuel and wall\n"
     "electricity, not hydrogen.\n",
     test_opts,
-    "JSON keys: procedure, vehicle, ambient_C, thermal_model, soak_s, the headline\n"
+    "JSON keys: procedure, vehicle, ambient_C, thermal_model, soak_s (hwfet:\n"
+    "preconditioning ftp75, udds or none, prep_engine_C_start, prep_gearbox_C_start\n"
+    "(null when not modelled)), the headline\n"
     "(ftp75_composite_mpg, cold_udds_mpg, hot_udds_mpg, cold_start_penalty_percent;\n"
     "hwfet_mpg; us06_mpg, us06_city_mpg, us06_highway_mpg; sc03_mpg, ac_load,\n"
     "ac_compressor_mean_kW, cabin_C_start, cabin_C_end (ac_load: cabin model,\n"
@@ -121,7 +131,7 @@ const cli_command cli_cmd_test = {
     2, 2, "PROCEDURE VEHICLE", CLI_FILE};
 
 typedef struct test_args {
-  const char *proc, *vehicle, *out;
+  const char *proc, *vehicle, *out, *hfet_after; /* hfet_after NULL: the library's (ftp) */
   const char *sets[CLI_SETS_MAX];
   int nsets, json, plot, no_thermal, no_cb, max_cycles;
   double ambient_C, charger; /* NAN: the procedure's */
@@ -135,6 +145,11 @@ static int test_opt(void *ctx, const cli_opt *o, const char *v) {
   case O_NOTHERM: a->no_thermal = 1; break;
   case O_NOCB: a->no_cb = 1; break;
   case O_PLOT: a->plot = 1; break;
+  case O_HFET:
+    if (strcmp(v, "ftp") && strcmp(v, "udds"))
+      return cli_error(CLI_USAGE, "--hfet-after '%s': expected ftp or udds", v);
+    a->hfet_after = v;
+    break;
   case 'o': a->out = v; break;
   case 's': return cli_add_set(a->sets, &a->nsets, v);
   case O_AMBIENT: {
@@ -190,6 +205,8 @@ static int options(hev_run *r, const test_args *a) {
   if (!rc && !isnan(a->ambient_C)) rc = cli_api_option(r, "ambient_C", a->ambient_C);
   if (!rc && !isnan(a->charger)) rc = cli_api_option(r, "charger_efficiency", a->charger);
   if (!rc && a->max_cycles) rc = cli_api_option(r, "max_cycles", a->max_cycles);
+  if (!rc && a->hfet_after && hev_run_set_option(r, "hfet_after", a->hfet_after))
+    rc = cli_api_failed(CLI_USAGE, hev_run_errmsg(r));
   return rc;
 }
 

@@ -214,6 +214,12 @@ json_t *hev_proc_json(const hev_proc_result *r) {
   hev_json_set_num(o, "ambient_C", r->ambient_K - C_TO_K);
   hev_json_set_bool(o, "thermal_model", r->thermal);
   hev_json_set_num(o, "soak_s", r->soak_s);
+  if (r->procedure == HEV_PROC_HWFET) {
+    static const char *const after[] = {"ftp75", "udds", "none"};
+    hev_json_set_str(o, "preconditioning", after[r->hfet_after]);
+    hev_json_set_num(o, "prep_engine_C_start", r->prep_engine_K_start - C_TO_K);
+    hev_json_set_num(o, "prep_gearbox_C_start", r->prep_gearbox_K_start - C_TO_K);
+  }
   headline_json(o, r);
   hev_json_set(o, "charge_balance", charge_json(r));
   hev_json_set_int(o, "clipped_steps", r->clipped_steps);
@@ -289,10 +295,25 @@ static void headline_text(FILE *f, const hev_proc_result *r) {
             r->result_mpge > 0 ? "" : " (net, fuel vehicle)");
 }
 
+/* What preceded the HFET's prep (40 CFR 1066.840(a)). */
+static void hfet_text(FILE *f, const hev_proc_result *r) {
+  static const char *const after[] = {
+      "the FTP-75 (40 CFR 1066.840(a): the HFET immediately after the FTP)",
+      "one UDDS from the soaked state (40 CFR 1066.840(a): more than 3 h after the FTP)",
+      "nothing (no thermal state to carry: the prep starts as the hot run)"};
+  fprintf(f, "preconditioned by %s", after[r->hfet_after]);
+  if (isfinite(r->prep_engine_K_start))
+    fprintf(f, "; prep started with the coolant at %.1f C", r->prep_engine_K_start - C_TO_K);
+  if (isfinite(r->prep_gearbox_K_start))
+    fprintf(f, ", transmission oil %.1f C", r->prep_gearbox_K_start - C_TO_K);
+  fprintf(f, "\n");
+}
+
 int hev_proc_write_text(FILE *f, const hev_proc_result *r) {
   fprintf(f, "%s on %s at %.1f C, thermal model %s\n", hev_procedure_name(r->procedure),
           r->vehicle, r->ambient_K - C_TO_K, r->thermal ? "on" : "off (every phase hot)");
   headline_text(f, r);
+  if (r->procedure == HEV_PROC_HWFET) hfet_text(f, r);
   fprintf(f, "%-14s %8s %8s %8s %9s %9s %8s %8s\n", "phase", "mi", "mpg", "Wh/mi", "engine C",
           "cold kJ", "cat kJ", "soc");
   for (int i = 0; i < r->nphases; i++) {
