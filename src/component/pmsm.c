@@ -137,6 +137,111 @@ static double t_bound(const hev_pmsm_params *p, double lam_max, double id) {
   return 1.5 * p->pole_pairs * lam_max * sqrt(fmax(imax * imax - id * id, 0.0)) * (1 + 1e-13);
 }
 
+/* The largest discriminant of iq_vlimit's quadratic over id in [xa, xb]
+ * (disc = b^2 - 4 a c is quadratic in id: an end or, concave, its vertex),
+ * with slack for the rounding of its cancellation. */
+static double disc_max(const hev_pmsm_params *p, double xa, double xb, double wm, double vmax) {
+  double r = p->rs_ohm, we = p->pole_pairs * wm, e2 = we * we, dl = p->ld_H - p->lq_H;
+  double a = r * r + e2 * p->lq_H * p->lq_H, x[3] = {xa, xb, xa}, dmax = -HUGE_VAL, mag = 0;
+  double q2 = 4 * r * r * e2 * dl * dl - 4 * a * (r * r + e2 * p->ld_H * p->ld_H);
+  double q1 = 8 * r * r * e2 * p->psi_Vs * dl - 8 * a * e2 * p->ld_H * p->psi_Vs;
+  if (q2 < 0 && -q1 / (2 * q2) > xa && -q1 / (2 * q2) < xb) x[2] = -q1 / (2 * q2);
+  for (int i = 0; i < 3; i++) {
+    double b = 2 * r * we * lam(p, x[i]), ld = p->ld_H * x[i] + p->psi_Vs;
+    double c = r * r * x[i] * x[i] + e2 * ld * ld;
+    dmax = fmax(dmax, b * b - 4 * a * (c - vmax * vmax));
+    mag = fmax(mag, b * b + 4 * a * (c + vmax * vmax));
+  }
+  return dmax + 1e-10 * mag;
+}
+
+/* An upper bound of t_dir over id in [xa, xb] (xa <= xb <= 0): lam and
+ * -s b (b = 2 R w_e lam) are linear in id, so largest at an end, the
+ * current limit's amplitude is largest at xb, the discriminant's bound is
+ * disc_max's; a relative margin on the product. -1 when no point of the
+ * interval has a torque (NAN for NAN inputs: then nothing is shown). */
+static double t_dir_bound(const hev_pmsm_params *p, double xa, double xb, double wm, double vmax,
+                          int s) {
+  double r = p->rs_ohm, we = p->pole_pairs * wm, imax = p->current_max_A;
+  double la = lam(p, xa), lb = lam(p, xb), lhi = fmax(la, lb), dmax;
+  if (!(lhi > 0)) return lhi <= 0 ? -1 : (double)NAN;
+  if (!((dmax = disc_max(p, xa, xb, wm, vmax)) >= 0)) return dmax < 0 ? -1 : (double)NAN;
+  double a = r * r + we * we * p->lq_H * p->lq_H;
+  double mb = fmax(-s * 2 * r * we * la, -s * 2 * r * we * lb);
+  double amp = fmin(sqrt(fmax(imax * imax - xb * xb, 0.0)), (mb + sqrt(dmax)) / (2 * a));
+  return 1.5 * p->pole_pairs * lhi * fabs(amp) * (1 + 1e-10);
+}
+
+/* Whether every scan point k of [ka, kb] of n has t_dir below t (strict),
+ * or not above it (!strict: a NaN is not above, as the scan's test takes
+ * it), bisecting the interval while its bound does not show it. */
+static int below(const hev_pmsm_params *p, double wm, double vmax, int s, int ka, int kb, int n,
+                 double t, int strict) {
+  double imax = p->current_max_A, q;
+  if (ka > kb || t_dir_bound(p, -imax * kb / n, -imax * ka / n, wm, vmax, s) < t) return 1;
+  if (kb - ka < 4) {
+    for (int k = ka; k <= kb; k++) {
+      double tk = t_dir(p, -imax * k / n, wm, vmax, s, &q);
+      if (strict ? !(tk < t) : tk > t) return 0;
+    }
+    return 1;
+  }
+  int km = ka + (kb - ka) / 2;
+  return below(p, wm, vmax, s, ka, km, n, t, strict) &&
+         below(p, wm, vmax, s, km + 1, kb, n, t, strict);
+}
+
+/* A candidate for the scan's best point: a ternary search of t_dir over
+ * the scan's points (the torque is unimodal in id where it is feasible,
+ * and the infeasible points, -1, lie nearest id = 0, at speed, for the
+ * machines here; scan_best verifies, it does not rely on it). */
+static int candidate(const hev_pmsm_params *p, double wm, double vmax, int s, int n) {
+  double imax = p->current_max_A, q;
+  int lo = 0, hi = n;
+  while (hi - lo > 2) {
+    int m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+    double t1 = t_dir(p, -imax * m1 / n, wm, vmax, s, &q);
+    if (t1 < t_dir(p, -imax * m2 / n, wm, vmax, s, &q) || t1 < 0) /* none near id = 0 at speed */
+      lo = m1 + 1;
+    else hi = m2;
+  }
+  int m = lo;
+  double tm = t_dir(p, -imax * lo / n, wm, vmax, s, &q);
+  for (int k = lo + 1; k <= hi; k++) {
+    double t = t_dir(p, -imax * k / n, wm, vmax, s, &q);
+    if (t > tm) tm = t, m = k;
+  }
+  return m;
+}
+
+/* envelope's scan result without the scan (1, *kb, *best) when it can be
+ * shown: for the candidate m with torque t_m > 0, let K be the first point
+ * whose current-limit bound t_bound is at most t_m (t_bound does not rise
+ * with k, so bisection finds it). With K >= m, every point before m below
+ * t_m and none in (m, K) above it, the scan reaches m without stopping
+ * (the bounds before m exceed t_m, the best so far is below it), takes m
+ * (strict >), keeps it to K and stops there: its best point is m. 0 when
+ * not shown (the scan runs). */
+static int scan_best(const hev_pmsm_params *p, double wm, double vmax, int s, double lam_max,
+                     int n, int *kb, double *best) {
+  double imax = p->current_max_A, q;
+  int m = candidate(p, wm, vmax, s, n);
+  double tm = t_dir(p, -imax * m / n, wm, vmax, s, &q);
+  if (!(tm > 0)) return 0;
+  int lo = -1, hi = n + 1; /* t_bound(x_lo) > tm, t_bound(x_hi) <= tm */
+  while (hi - lo > 1) {
+    int mid = lo + (hi - lo) / 2;
+    if (t_bound(p, lam_max, -imax * mid / n) <= tm) hi = mid;
+    else lo = mid;
+  }
+  if (hi < m || !below(p, wm, vmax, s, 0, m - 1, n, tm, 1) ||
+      !below(p, wm, vmax, s, m + 1, hi - 1 < n ? hi - 1 : n, n, tm, 0))
+    return 0;
+  *kb = m;
+  *best = tm;
+  return 1;
+}
+
 /* The golden-section refine of t_dir around the scan's best point kb of
  * n: the torque, its currents in *id, *iq. */
 static double refine(const hev_pmsm_params *p, double wm, double vmax, int s, int kb, int n,
@@ -158,6 +263,8 @@ static double refine(const hev_pmsm_params *p, double wm, double vmax, int s, in
 }
 
 /* Scan then golden-section refine of t_dir over id in [-imax, 0]. The scan
+ * is replaced by scan_best's result where that can be shown (after its
+ * first two points: at id = 0 on the current limit it ends there). The scan
  * ends where the bound of every later point (|id| only grows) is at most
  * the best torque so far: no later point can beat it (the strict >), so
  * the scan's best point is the full scan's. When that point is id = 0 on
@@ -172,6 +279,7 @@ static double envelope(const hev_pmsm_params *p, double wm, double vmax, int s, 
   double l0 = lam(p, 0.0), lmax = fmax(l0, lam(p, -imax));
   int kb = 0;
   for (int k = 0; k <= N; k++) {
+    if (k == 2 && scan_best(p, wm, vmax, s, lmax, N, &kb, &best)) break;
     double x = -imax * k / N, t = t_dir(p, x, wm, vmax, s, &q);
     if (t > best) best = t, kb = k;
     if (t_bound(p, lmax, x) <= best) break;
@@ -274,13 +382,86 @@ static double excess_fn(double id, void *q) {
   return excess(c->p, c->t_Nm, id, c->wm_radps, c->vmax_V, &iq);
 }
 
+/* weaken's scan point k of n from id0. */
+static double weak_x(const hev_pmsm_params *p, double id0, int k, int n) {
+  return id0 + (-p->current_max_A - id0) * k / n;
+}
+
+/* |v|^2 (steady state) at id on a surface machine's constant-torque curve
+ * (iq as excess_pos forms it) less its rounding slack: at most what
+ * excess_pos's voltage test computes there. */
+static double v2_low(const hev_pmsm_params *p, double t, double id, double wm) {
+  double iq = t / (1.5 * p->pole_pairs * lam(p, id)), we = p->pole_pairs * wm, vd, vq;
+  hev_pmsm_voltage_ss(p, id, iq, wm, &vd, &vq);
+  double r = p->rs_ohm, a = r * id, b = we * p->lq_H * iq, c = r * iq, d = we * p->ld_H * id;
+  double e = we * p->psi_Vs;
+  return vd * vd + vq * vq - 1e-10 * (a * a + b * b + c * c + d * d + e * e);
+}
+
+/* Whether every scan point k of [ka, kb] (of n from id0) fails
+ * excess_pos's voltage or current test, by bounds or, where they do not
+ * show it, by excess_pos itself. A surface machine: iq is the same at
+ * every id, |v|^2 is a convex quadratic in id, least at its vertex or an
+ * end, and |i|^2 is least at the end nearest id = 0 (xa, as id0 <= 0). */
+static int all_over(const hev_pmsm_params *p, double t, double id0, double wm, double vmax,
+                    int ka, int kb, int n) {
+  double xa = weak_x(p, id0, ka, n), xb = weak_x(p, id0, kb, n), we = p->pole_pairs * wm;
+  double xv = -(we * we * p->ld_H * p->psi_Vs) / (p->rs_ohm * p->rs_ohm + we * we * p->ld_H * p->ld_H);
+  double lo = xv < xb ? v2_low(p, t, xb, wm) : xv > xa ? v2_low(p, t, xa, wm) : v2_low(p, t, xv, wm);
+  double iq = t / (1.5 * p->pole_pairs * p->psi_Vs), imax = p->current_max_A;
+  if (lo > vmax * vmax * (1 + 1e-9)) return 1;
+  if (xa <= 0 && xa * xa + iq * iq > imax * imax * (1 + 1e-9)) return 1;
+  if (kb - ka < 4) {
+    for (int k = ka; k <= kb; k++)
+      if (!excess_pos(p, t, weak_x(p, id0, k, n), wm, vmax)) return 0;
+    return 1;
+  }
+  int km = ka + (kb - ka) / 2;
+  return all_over(p, t, id0, wm, vmax, ka, km, n) && all_over(p, t, id0, wm, vmax, km + 1, kb, n);
+}
+
+/* weak_first's candidate: the first feasible point near the voltage
+ * limit's upper root, 0 when there is none near it. */
+static int weak_candidate(const hev_pmsm_params *p, double t, double id0, double wm, double vmax,
+                          int n) {
+  double r = p->rs_ohm, we = p->pole_pairs * wm, iq = t / (1.5 * p->pole_pairs * p->psi_Vs);
+  double a = r * r + we * we * p->ld_H * p->ld_H, b = 2 * we * we * p->ld_H * p->psi_Vs;
+  double c = we * we * p->lq_H * p->lq_H * iq * iq + (r * iq + we * p->psi_Vs) * (r * iq + we * p->psi_Vs);
+  double disc = b * b - 4 * a * (c - vmax * vmax);
+  if (!(disc >= 0)) return 0;
+  double xh = (-b + sqrt(disc)) / (2 * a), kc = (id0 - xh) * n / (id0 + p->current_max_A);
+  if (!(kc > -1 && kc < n + 1)) return 0;
+  int k = kc < 1 ? 1 : kc > n ? n : (int)ceil(kc), steps = 0;
+  while (k <= n && excess_pos(p, t, weak_x(p, id0, k, n), wm, vmax) && steps++ < 3) k++;
+  while (k > 1 && !excess_pos(p, t, weak_x(p, id0, k - 1, n), wm, vmax) && steps++ < 6) k--;
+  return k > n || excess_pos(p, t, weak_x(p, id0, k, n), wm, vmax) ? 0 : k;
+}
+
+/* weaken's first feasible scan point without the scan, on a surface
+ * machine (L_d = L_q: lam = psi > 0 at every point, so the scan's lam test
+ * never ends it): the candidate where the voltage limit's upper root in id
+ * falls, moved to the first feasible point near it, shown first by
+ * all_over on every point before it; n + 1 when all_over shows that no
+ * point is feasible. 0 when neither is shown (the scan runs). */
+static int weak_first(const hev_pmsm_params *p, double t, double id0, double wm, double vmax,
+                      int n) {
+  if (p->ld_H != p->lq_H || !(id0 <= 0)) return 0;
+  int k = weak_candidate(p, t, id0, wm, vmax, n);
+  if (k) return k == 1 || all_over(p, t, id0, wm, vmax, 1, k - 1, n) ? k : 0;
+  return all_over(p, t, id0, wm, vmax, 1, n, n) ? n + 1 : 0;
+}
+
 /* Field weakening: the first feasible id below the law point on the
- * constant-torque curve, by scan and Brent's method (hev_root_brent). 0 if none. */
+ * constant-torque curve, by scan (or weak_first where it shows the scan's
+ * point) and Brent's method (hev_root_brent). 0 if none. */
 static int weaken(const hev_pmsm_params *p, double t, double id0, double wm, double vmax,
                   double *id, double *iq) {
   enum { N = 400 };
   double imax = p->current_max_A, prev = id0, q;
-  for (int k = 1; k <= N; k++) {
+  int k0 = weak_first(p, t, id0, wm, vmax, N);
+  if (k0 > N) return 0;
+  if (k0 > 1) prev = weak_x(p, id0, k0 - 1, N);
+  for (int k = k0 ? k0 : 1; k <= N; k++) {
     double x = id0 + (-imax - id0) * k / N;
     if (lam(p, x) <= 0) return 0;
     if (excess_pos(p, t, x, wm, vmax)) {

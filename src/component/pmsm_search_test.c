@@ -10,6 +10,7 @@
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_min.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -90,16 +91,21 @@ static double full_envelope(const hev_pmsm_params *p, double wm, double vmax, in
 
 static int same(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
+/* The seed (surface) motor, a salient one (L_d < L_q) and one with L_d > L_q. */
+static void three_machines(hev_pmsm_params m[3]) {
+  for (int j = 0; j < 3; j++) m[j] = hev_pmsm_params_default();
+  m[1].ld_H = 8.1e-3, m[1].lq_H = 17.3e-3, m[1].current_max_A = 13.7;
+  m[2].ld_H = 12.9e-3, m[2].lq_H = 10.7e-3;
+}
+
 /* Pruned against full scan: surface, salient (L_d < L_q) and L_d > L_q
  * machines, both signs, from rest to 3.3 x base speed (un-round steps) at
  * two bus voltages; counts the points where the scan stopped at id = 0
  * and in field weakening, so both shortcuts are exercised. */
 static void test_envelope_pruned_identical(void **state) {
   (void)state;
-  hev_pmsm_params m[3] = {hev_pmsm_params_default(), hev_pmsm_params_default(),
-                          hev_pmsm_params_default()};
-  m[1].ld_H = 8.1e-3, m[1].lq_H = 17.3e-3, m[1].current_max_A = 13.7;
-  m[2].ld_H = 12.9e-3, m[2].lq_H = 10.7e-3;
+  hev_pmsm_params m[3];
+  three_machines(m);
   int n = 0, at0 = 0, weak = 0;
   for (int j = 0; j < 3; j++)
     for (double vdc = 47.3; vdc < 400; vdc += 251.9) {
@@ -118,6 +124,103 @@ static void test_envelope_pruned_identical(void **state) {
         }
     }
   assert_true(n > 1000 && at0 > 200 && weak > 200);
+}
+
+/* scan_best (the scan's result shown without the scan) against the full
+ * scan's first best point and torque, on the machines and speeds of the
+ * test above; t_dir_bound at least every scan point's t_dir in its
+ * interval (intervals of 1 to 97 points). It must succeed in field
+ * weakening, where the scan is long. */
+static void test_scan_best_identical(void **state) {
+  (void)state;
+  hev_pmsm_params m[3];
+  three_machines(m);
+  int shown = 0, weak = 0, bounds = 0;
+  for (int j = 0; j < 3; j++)
+    for (double vdc = 47.3; vdc < 400; vdc += 251.9) {
+      double wb = hev_pmsm_base_speed_radps(&m[j], vdc), vmax = m[j].voltage_factor * vdc;
+      double imax = m[j].current_max_A, lmax = fmax(lam(&m[j], 0.0), lam(&m[j], -imax));
+      for (int s = -1; s <= 1; s += 2)
+        for (double f = 0; f < 3.3; f += 0.01731) {
+          double wm = f * wb, t[401], best = -1, q, tb;
+          int kb = 0, k2;
+          for (int k = 0; k <= 400; k++) {
+            t[k] = t_dir(&m[j], -imax * k / 400, wm, vmax, s, &q);
+            if (t[k] > best) best = t[k], kb = k;
+          }
+          for (int ka = 0; ka <= 400; ka += 37) {
+            int kz = ka + (ka * 7) % 97 > 400 ? 400 : ka + (ka * 7) % 97;
+            double bd = t_dir_bound(&m[j], -imax * kz / 400, -imax * ka / 400, wm, vmax, s), mx = -1;
+            for (int k = ka; k <= kz; k++) mx = fmax(mx, t[k]);
+            assert_true(bd >= mx);
+            bounds++;
+          }
+          if (!scan_best(&m[j], wm, vmax, s, lmax, 400, &k2, &tb)) continue;
+          assert_int_equal(k2, kb);
+          assert_true(same(tb, best));
+          shown++;
+          if (kb > 1) weak++;
+        }
+    }
+  assert_true(shown > 1900 && weak > 1100 && bounds > 25000);
+}
+
+/* weaken as it was (the scan from the law point), against which the
+ * shortcut's weaken must agree bit for bit. */
+static int weaken_scan(const hev_pmsm_params *p, double t, double id0, double wm, double vmax,
+                       double *id, double *iq) {
+  enum { N = 400 };
+  double imax = p->current_max_A, prev = id0, q;
+  for (int k = 1; k <= N; k++) {
+    double x = id0 + (-imax - id0) * k / N;
+    if (lam(p, x) <= 0) return 0;
+    if (excess_pos(p, t, x, wm, vmax)) {
+      prev = x;
+      continue;
+    }
+    struct excess_at c = {p, t, wm, vmax};
+    double r, lo = x;
+    hev_root_brent(excess_fn, &c, x, prev, 1e-14, &r, &lo, NULL);
+    if (!(excess(p, t, lo, wm, vmax, &q) <= 0)) lo = x;
+    *id = lo;
+    excess(p, t, lo, wm, vmax, iq);
+    return 1;
+  }
+  return 0;
+}
+
+/* weaken with weak_first against the scan: the seed (surface) motor at two
+ * bus voltages, 0.9-3.3 x base speed, torques from 3 % of the envelope's
+ * to just above it, both signs; the salient machine takes the scan. Counts
+ * where weak_first showed the first point and where it showed there is
+ * none, so both are exercised. */
+static void test_weaken_identical(void **state) {
+  (void)state;
+  hev_pmsm_params m[2] = {hev_pmsm_params_default(), hev_pmsm_params_default()};
+  m[1].ld_H = 8.1e-3, m[1].lq_H = 17.3e-3, m[1].current_max_A = 13.7;
+  int shown = 0, none = 0, n = 0;
+  for (int j = 0; j < 2; j++)
+    for (double vdc = 47.3; vdc < 400; vdc += 251.9)
+      for (double f = 0.9; f < 3.3; f += 0.0731)
+        for (int s = -1; s <= 1; s += 2) {
+          double wm = f * hev_pmsm_base_speed_radps(&m[j], vdc), vmax = m[j].voltage_factor * vdc;
+          double te = hev_pmsm_torque_max_Nm(&m[j], wm, vdc, s, NULL, NULL);
+          for (double g = 0.0313; g < 1.01; g += 0.0497) {
+            double t = g * te, lid, liq, id1 = 0, iq1 = 0, id2 = 0, iq2 = 0;
+            if (g > 0.99) t = te; /* the pedal at the floor: the envelope's own torque */
+            law_point(&m[j], t, &lid, &liq);
+            if (!excess_pos(&m[j], t, lid, wm, vmax)) continue;
+            int r1 = weaken(&m[j], t, lid, wm, vmax, &id1, &iq1);
+            int r2 = weaken_scan(&m[j], t, lid, wm, vmax, &id2, &iq2);
+            assert_int_equal(r1, r2);
+            assert_true(same(id1, id2) && same(iq1, iq2));
+            int k = weak_first(&m[j], t, lid, wm, vmax, 400);
+            n++;
+            if (k > 400) none++;
+            else if (k > 0) shown++;
+          }
+        }
+  assert_true(n > 2000 && shown > 500 && none > 500);
 }
 
 /* over(): the squared test's answer is hypot's on both sides of the limit
@@ -140,6 +243,8 @@ static void test_over_matches_hypot(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_envelope_vs_gsl),
                                      cmocka_unit_test(test_envelope_pruned_identical),
+                                     cmocka_unit_test(test_scan_best_identical),
+                                     cmocka_unit_test(test_weaken_identical),
                                      cmocka_unit_test(test_over_matches_hypot)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

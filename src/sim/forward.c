@@ -135,7 +135,7 @@ int hev_forward_new(const hev_vehicle_params *v, const hev_forward_options *o, h
   if (f->opt.sim.history_stride < 1) f->opt.sim.history_stride = 1;
   f->ops = ops;
   f->use_pmsm = pm;
-  f->max_force_pure = !pm && v->gearbox.type != HEV_GEARBOX_CVT &&
+  f->max_force_pure = v->gearbox.type != HEV_GEARBOX_CVT &&
                       (v->info.architecture == HEV_ARCH_BEV ||
                        v->info.architecture == HEV_ARCH_CONVENTIONAL);
   f->ys = pm ? Y_NPM : NY_PLAIN;
@@ -249,12 +249,14 @@ static void apply_pedal(hev_forward *f, double u, double f_max, double t_env_neg
 static double force_limit(hev_forward *f, const hev_driver_in *in, double a, double v1, int hold,
                           double grade, double *t_neg) {
   double f_max = 0.0;
-  if (!f->max_force_pure || (in->m_eff_kg * a + in->f_road_N > 0 && !hold)) {
+  int traction = in->m_eff_kg * a + in->f_road_N > 0 && !hold;
+  if (!f->max_force_pure || traction) {
     predicted_demand(f, in->v_mps, v1, in->dt_s, grade);
     f_max = f->ops->max_force_N(f->pt, &f->d);
   }
-  if (f->use_pmsm) {
-    double t_pos = hev__fwd_pmsm_prepare(f, t_neg);
+  if (f->use_pmsm) { /* the motoring envelope too only for traction (pmsm_env searches it
+                        later, for the same point, when a zero torque reference needs it) */
+    double t_pos = hev__fwd_pmsm_prepare(f, traction, t_neg);
     f_max = fmin(f_max, t_pos * f->pm.kpos / f->r_m);
   }
   return f_max;

@@ -97,8 +97,8 @@ static double bus_voltage(const hev_forward *f) {
   return f->batt0 ? hev_battery_ocv_V(f->batt0) : 0.0;
 }
 
-/* PMSM: gearbox factors, voltage limit and the envelope at the step's start. */
-double hev__fwd_pmsm_prepare(hev_forward *f, double *t_env_neg) {
+/* PMSM: gearbox factors, voltage limit and (env) the envelope at the step's start. */
+double hev__fwd_pmsm_prepare(hev_forward *f, int env, double *t_env_neg) {
   pmsm_drive *m = &f->pm;
   double w_out = hev__fwd_wheel_omega(f, f->y), wm = m->G * w_out;
   /* The gearbox's loss direction is the power's: a driven axle at rest
@@ -113,8 +113,9 @@ double hev__fwd_pmsm_prepare(hev_forward *f, double *t_env_neg) {
   m->vmax_V = m->p.voltage_factor * m->vdc_V;
   m->vplan_V = (1.0 - f->opt.voltage_margin) * m->vdc_V;
   *t_env_neg = NAN; /* pmsm_env_neg when the pedal brakes */
+  m->env[0].sign = m->env[1].sign = 0;
+  if (!env) return 0.0;
   hev_pmsm_envelope(&m->p, wm, m->vplan_V, 1, &m->env[0]);
-  m->env[1].sign = 0;
   return hev_pmsm_env_torque_Nm(&m->env[0], NULL, NULL);
 }
 

@@ -37,9 +37,10 @@ double hev__fwd_pmsm_wheel_torque_Nm(const hev_forward *f, const double y[]);
 /* Wheel force (N) at state y; the currents' and integrators' rates into dy
  * (dynamic loop; the averaged loop has no current states). */
 double hev__fwd_pmsm_rhs(const hev_forward *f, const double y[], double dy[]);
-/* Gearbox factors, voltage limit and the motoring envelope at the step's
- * start; returns its torque (N m at the motor); *t_env_neg = NAN. */
-double hev__fwd_pmsm_prepare(hev_forward *f, double *t_env_neg);
+/* Gearbox factors, voltage limit and (env != 0) the motoring envelope at
+ * the step's start; returns its torque (N m at the motor; 0 without env);
+ * *t_env_neg = NAN. */
+double hev__fwd_pmsm_prepare(hev_forward *f, int env, double *t_env_neg);
 /* The pedal's wheel force (f->f_cmd_N, or braking f->f_fric_N) as the
  * machine's current references: braking takes its regen share of the friction
  * force (t_env_neg: the braking envelope, NAN: searched now). f->f_cmd_N = 0. */
