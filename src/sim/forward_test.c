@@ -376,12 +376,15 @@ static void test_averaged_im240(void **st) { (void)st; averaged_vs_dynamic("im24
 static void test_averaged_udds(void **st) { (void)st; averaged_vs_dynamic("udds"); }
 
 /* pmsm.current_loop analytic (the dynamic loop's currents in closed form
- * while the PI stays within its voltage limit, the ODE's where it does not)
- * against the dynamic loop integrated as ODE states: the same model, so the
- * two differ by the dynamic run's own rkf45 error (tolerance 1e-9 relative
- * per step): battery energy, distance and the tracking error's rms within
- * 1e-8 relative (measured 1.3e-10 / 5.9e-11 / 4.5e-10 on IM240, 6.5e-10 /
- * 9.4e-11 / 5.4e-10 on UDDS, 8.4e-10 / 2.9e-10 / 2.0e-10 on US06), every
+ * while the PI stays within its voltage limit, the ODE's where it does not,
+ * there by Cash-Karp) against the dynamic loop integrated as ODE states
+ * (rkf45): the same model, so the two differ by the solvers' own errors
+ * (tolerance 1e-9 relative per step): battery energy, distance and the
+ * tracking error's rms within 1e-8 relative (measured 1.3e-10 / 3.8e-11 /
+ * 4.4e-10 on IM240, 6.6e-10 / 9.3e-11 / 5.2e-10 on UDDS, 8.3e-10 / 2.8e-10
+ * / 2.0e-10 on US06; with rkf45 in the saturated stretches too 1.3e-10 /
+ * 5.9e-11 / 4.5e-10, 6.5e-10 / 9.4e-11 / 5.4e-10, 8.4e-10 / 2.9e-10 /
+ * 2.0e-10), every
  * loss bin within 1e-7 (the brakes' 2e-8 on UDDS and US06), the end
  * currents within 1e-6 A; the audit closes; the saturated stretches are
  * taken (IM240's full-pedal climbs) and the run takes under 10 % of the
