@@ -90,21 +90,32 @@ INLINE vd envelope(double t_pk, double p_pk, vd aw) {
   return SEL(aw * t_pk > p_pk, p_pk / aw, (vd){0} + t_pk);
 }
 
-/* motor.c grid_loss for w >= 0 (the clamps are fmin's: a NaN takes the bound) */
-INLINE vd grid_loss(const hev__motor_view *m, vd w, vd t) {
-  vd wc = SEL(w < m->w_max, w, (vd){0} + m->w_max);
+/* motor.c grid_loss's speed half for w >= 0, the same in every lane (one
+ * wheel speed per step): the row and its fraction. */
+typedef struct grid_row {
+  const double *row; /* loss_W + i nt */
+  double fx;
+} grid_row;
+
+INLINE grid_row grid_row_of(const hev__motor_view *m, double w) {
+  double wc = w < m->w_max ? w : m->w_max; /* fmin: a NaN takes the bound */
+  double fi = wc * m->inv_dw;
+  int i = (int)fi;
+  if (i > m->nw - 2) i = m->nw - 2;
+  return (grid_row){m->loss_W + i * m->nt, fi - i};
+}
+
+/* motor.c grid_loss: the torque half in lanes on row gr */
+INLINE vd grid_loss(const hev__motor_view *m, grid_row gr, vd t) {
   vd tc = SEL(t > -m->t_grid, t, (vd){0} - m->t_grid);
   tc = SEL(tc < m->t_grid, tc, (vd){0} + m->t_grid);
-  vd fi = wc * m->inv_dw, fj = (tc + m->t_grid) * m->inv_dt;
-  vi i = __builtin_convertvector(fi, vi), j = __builtin_convertvector(fj, vi);
-  vi ci = i > m->nw - 2, cj = j > m->nt - 2; /* masks */
-  i = (i & ~ci) | (((vi){0} + (m->nw - 2)) & ci);
+  vd fj = (tc + m->t_grid) * m->inv_dt;
+  vi j = __builtin_convertvector(fj, vi), cj = j > m->nt - 2; /* a mask */
   j = (j & ~cj) | (((vi){0} + (m->nt - 2)) & cj);
-  vd fx = fi - __builtin_convertvector(i, vd), fy = fj - __builtin_convertvector(j, vd);
-  vi k = i * m->nt + j;
+  vd fx = (vd){0} + gr.fx, fy = fj - __builtin_convertvector(j, vd);
   vd z0, z1, z2, z3;
   for (int e = 0; e < VL; e++) {
-    const double *z = &m->loss_W[k[e]];
+    const double *z = gr.row + j[e];
     z0[e] = z[0], z1[e] = z[1], z2[e] = z[m->nt], z3[e] = z[m->nt + 1];
   }
   vd a = z0 + fy * (z1 - z0);
@@ -194,30 +205,37 @@ INLINE vl batt_step(const hev__battery_view *bt, vd *soc, vd q_As, vd p, double 
 
 /* The motor's point at (w >= 0, t) as hev_motor_eval: *loss, *inv, the
  * electric power returned, the clipped lanes' mask in *clipped. */
-INLINE vd motor_at(const hev__motor_view *m, vd w, vd t, vd tmax, vd tmin, vd *loss, vd *inv,
-                   vl *clipped) {
+INLINE vd motor_at(const hev__motor_view *m, vd w, grid_row gr, vd t, vd tmax, vd tmin, vd *loss,
+                   vd *inv, vl *clipped) {
   *clipped = (vabs(w) > m->w_lim) | (t > tmax) | (t < tmin);
   t = SEL(t > tmax, tmax, SEL(t < tmin, tmin, t));
-  vd l = grid_loss(m, w, t), mech = t * w, pm = t * w + l;
+  vd l = grid_loss(m, gr, t), mech = t * w, pm = t * w + l;
   *loss = l, *inv = inverter_loss(m, w, t, pm);
   return mech + l + *inv;
 }
 
+INLINE int any(vl m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+
 /* The motor torque bev_step takes (propulsion, regeneration within the
  * generating envelope, zero), the gearbox's output torque and loss;
- * *t_p and *t_r for the caller's tests. */
+ * *t_p and *t_r for the caller's tests. A side no lane of the group takes
+ * (propelling or braking: the lanes share the cycle, so mostly all or
+ * none) is not computed: its select would not pick it (zeros instead). */
 INLINE vd lane_torque(const hev__bbev *b, vd F, double vm, double w_out, vd tmin, vd *t_p,
                       vd *t_r, vd *t_out, vd *gl) {
-  vd tw = F * b->r_m, glp, glr, x, z = {0};
-  *t_p = gear_in(b, tw, w_out, &glp);
-  double share = b->regen_f;
-  if (vm < b->regen_v_min) share *= vm / b->regen_v_min; /* driveline.c hev__regen_share */
-  vd tr = gear_in(b, tw * share, w_out, &x);
-  *t_r = SEL(tr < tmin, tmin, tr);
-  vd trf = SEL(*t_r > 0.0, z, *t_r);
-  vd to_r = gear_out(b, trf, w_out);
-  gear_in(b, to_r, w_out, &glr);
+  vd tw = F * b->r_m, glp = {0}, glr = {0}, x, z = {0}, trf = z, to_r = z;
   vl prop = F > 0.0, brake = F < 0.0;
+  *t_p = z, *t_r = z;
+  if (any(prop)) *t_p = gear_in(b, tw, w_out, &glp);
+  if (any(brake)) {
+    double share = b->regen_f;
+    if (vm < b->regen_v_min) share *= vm / b->regen_v_min; /* driveline.c hev__regen_share */
+    vd tr = gear_in(b, tw * share, w_out, &x);
+    *t_r = SEL(tr < tmin, tmin, tr);
+    trf = SEL(*t_r > 0.0, z, *t_r);
+    to_r = gear_out(b, trf, w_out);
+    gear_in(b, to_r, w_out, &glr);
+  }
   *t_out = SEL(prop, tw, SEL(brake, to_r, z));
   *gl = SEL(prop, glp, SEL(brake, glr, z));
   return SEL(prop, *t_p, SEL(brake, trf, z));
@@ -244,7 +262,7 @@ INLINE void group_step(const hev__bbev *b, lanes *s, int g, const step_in *in) {
   vd t_p, t_r, t_out, gl, loss, inv;
   vd t_m = lane_torque(b, F, vm, w_out, tmin, &t_p, &t_r, &t_out, &gl);
   vl clip;
-  vd elec = motor_at(m, wv, t_m, tmax, tmin, &loss, &inv, &clip);
+  vd elec = motor_at(m, wv, grid_row_of(m, w_m), t_m, tmax, tmin, &loss, &inv, &clip);
   s->fail[g] = SEL(leaves(F, t_p, t_r, tmax, elec, aux, pdis, pchg), z + 1.0, s->fail[g]);
   vl shed = elec + aux > pdis; /* the accessories shed (bev.c) */
   vd room = pdis - elec, aux_W = SEL(shed, SEL(room > 0, room, z), aux);
@@ -365,7 +383,9 @@ static int beyond_adhesion(const hev_road *r, double F, double vm, double grade)
 static void demand(const hev__bbev *b, const hev__bbev_lane *ln, lanes *s, int n,
                    const step_in *in, double grade) {
   demand_run(b, s, in);
-  for (int l = 0; l < n; l++)
+  int some = 0;
+  for (int g = 0; g < NG; g++) some |= any((vl)s->adh[g]);
+  for (int l = 0; some && l < n; l++)
     if (AT(s->adh, l) != 0.0 && beyond_adhesion(&ln[l].road, AT(s->F, l), in->vm, grade))
       AT(s->fail, l) = 1.0;
 }
