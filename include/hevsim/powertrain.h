@@ -192,7 +192,25 @@ typedef struct hev_powertrain_ops {
   /* Optional: 1 and the last step's clutch (a parallel hybrid's clutch:
    * section), else 0. */
   int (*clutch)(const void *state, hev_pt_clutch *c);
+  /* Optional (NULL: HEV_KEPT_NONE): which fields step_kept writes, for this
+   * state (fixed from create on). */
+  int (*kept)(const void *state);
+  /* Optional: step() without zeroing *out first, for a record that only
+   * step_kept writes from zero (the simulator's own, a run without history):
+   * every return HEV_OK writes all of kept()'s fields and no other, a
+   * HEV_ELIMIT none. */
+  int (*step_kept)(void *state, const hev_demand *d, hev_pt_step *out);
 } hev_powertrain_ops;
+
+/* ops->kept: HEV_KEPT_ELECTRIC = wheel_force_N, brake_force_N, batt_chem_J,
+ * loss_J[HEV_LOSS_BRAKES .. HEV_LOSS_GEARBOX] and [HEV_LOSS_AUX], soc,
+ * batt_current_A, batt_power_W, bus_V, motor_omega_radps, motor_torque_Nm,
+ * gear, clipped and mode (HEV_MODE_STOP, _ELECTRIC, _REGEN or _BRAKE).
+ * HEV_KEPT_ENGINE = wheel_force_N, brake_force_N, fuel_kg, fuel_J,
+ * loss_J[HEV_LOSS_BRAKES] and [HEV_LOSS_GEARBOX .. HEV_LOSS_AUX],
+ * engine_omega_radps, engine_torque_Nm, gear, engine_on, engine_start,
+ * clipped and mode (HEV_MODE_STOP, _ENGINE or _BRAKE). */
+enum { HEV_KEPT_NONE, HEV_KEPT_ELECTRIC, HEV_KEPT_ENGINE };
 
 /* The registered architectures, by hev_vehicle_info.architecture. */
 const hev_powertrain_ops *hev_powertrain_find(int architecture);

@@ -158,8 +158,12 @@ static int motor_clipped(const bev *b, double w_m, double t_m, hev_motor_op *op)
   return hev_motor_eval(b->mot, w_m, t_m, op) != HEV_OK;
 }
 
-static int bev_step(void *p, const hev_demand *d, hev_pt_step *o) {
-  bev *b = p;
+/* The step into *o; clear: zero *o first (ops->step). Without (step_kept)
+ * every return HEV_OK writes the same fields (the booking below, a battery
+ * on the motor's terminals: hev__bus_book without a store or converter),
+ * and HEV_ELIMIT returns before any. */
+static inline __attribute__((always_inline)) int bev_step_rec(bev *b, const hev_demand *d,
+                                                              hev_pt_step *o, int clear) {
   if (b->bus.any) hev__bus_set_speed(&b->bus, d->v_mps); /* a store's SOC target */
   /* The battery's limits once per step (its state is fixed until the step
      is booked); the charge limit only where it is used. */
@@ -191,7 +195,7 @@ static int bev_step(void *p, const hev_demand *d, hev_pt_step *o) {
     t_out = hev__gear_output_torque_Nm(b->gb, b->gear, t_m, w_out);
     hev_gearbox_input_torque_Nm(b->gb, b->gear, t_out, w_out, &gear_loss_W);
   }
-  hev__step_clear(o);
+  if (clear) hev__step_clear(o);
   int clip = have_op ? mop.clipped : motor_clipped(b, w_m, t_m, &mop);
   double aux_W = b->aux_W;
   if (d->force_N <= 0.0 && mop.elec_W > pdis) {
@@ -252,6 +256,22 @@ static int bev_step(void *p, const hev_demand *d, hev_pt_step *o) {
   return HEV_OK;
 }
 
+static int bev_step(void *p, const hev_demand *d, hev_pt_step *o) {
+  return bev_step_rec(p, d, o, 1);
+}
+
+/* ops->step_kept: the step without the clear, for a record only it writes
+ * (HEV_KEPT_ELECTRIC's fields, see bev_step_rec); not with a CVT (its ratio
+ * control) or a store or converter on the bus (their booking's fields). */
+static int bev_kept(const void *p) {
+  const bev *b = p;
+  return b->cvt || b->bus.any ? HEV_KEPT_NONE : HEV_KEPT_ELECTRIC;
+}
+
+static int bev_step_kept(void *p, const hev_demand *d, hev_pt_step *o) {
+  return bev_step_rec(p, d, o, 0);
+}
+
 const hev_powertrain_ops hev_pt_bev = {
     .name = "bev",
     .create = bev_create,
@@ -260,4 +280,6 @@ const hev_powertrain_ops hev_pt_bev = {
     .max_force_N = bev_max_force,
     .step = bev_step,
     .step_checks_limits = 1,
+    .kept = bev_kept,
+    .step_kept = bev_step_kept,
 };

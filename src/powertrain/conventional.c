@@ -589,13 +589,17 @@ static double tc_drive(conv *c, const hev_demand *d, int g, hev_engine_op *op, d
   return w_e;
 }
 
-static int conv_step(void *p, const hev_demand *d, hev_pt_step *o) {
-  conv *c = p;
+/* The step into *o; clear: zero *o first (ops->step). Without (step_kept,
+ * the engine always on) every return HEV_OK writes the same fields (book,
+ * book_aux with the engine on, engine_start, mode) and HEV_ELIMIT returns
+ * before any. */
+static inline __attribute__((always_inline)) int conv_step_rec(conv *c, const hev_demand *d,
+                                                               hev_pt_step *o, int clear) {
   int moving = d->v_mps > 0.0;
   if (c->cvt && moving) cvt_control(c, d);
   int g = moving ? choose_gear(c, d) : 1;
   if (g == 0) return HEV_ELIMIT; /* nothing changed yet */
-  hev__step_clear(o);
+  if (clear) hev__step_clear(o);
   c->time_in_gear_s = g == c->gear ? c->time_in_gear_s + d->dt_s : d->dt_s;
   c->gear = g;
   int was_on = c->engine_on;
@@ -623,6 +627,23 @@ static int conv_step(void *p, const hev_demand *d, hev_pt_step *o) {
   return HEV_OK;
 }
 
+static int conv_step(void *p, const hev_demand *d, hev_pt_step *o) {
+  return conv_step_rec(p, d, o, 1);
+}
+
+/* ops->step_kept: the step without the clear, for a record only it writes
+ * (HEV_KEPT_ENGINE's fields): not with stop-start (an engine off books the
+ * accessories in store_J, not the alternator) or a CVT (its ratio control
+ * runs before a HEV_ELIMIT). */
+static int conv_kept(const void *p) {
+  const conv *c = p;
+  return c->ctl.stop_start || c->cvt ? HEV_KEPT_NONE : HEV_KEPT_ENGINE;
+}
+
+static int conv_step_kept(void *p, const hev_demand *d, hev_pt_step *o) {
+  return conv_step_rec(p, d, o, 0);
+}
+
 const hev_powertrain_ops hev_pt_conventional = {
     .name = "conventional",
     .create = conv_create,
@@ -631,4 +652,6 @@ const hev_powertrain_ops hev_pt_conventional = {
     .max_force_N = conv_max_force,
     .step = conv_step,
     .step_checks_limits = 1,
+    .kept = conv_kept,
+    .step_kept = conv_step_kept,
 };

@@ -25,6 +25,7 @@ struct hev_sim {
   hev_demand d;
   hev_road_forces f;
   hev_pt_step out;
+  hev_pt_step rec; /* run_kept's record (ops->step_kept) */
   hev_summary sum;
   double miss_sq;
   double fuel_density_kgpL; /* 0 without an engine */
@@ -292,11 +293,14 @@ static int solve_achieved(hev_sim *s, double v_target) {
   return 1;
 }
 
-/* The step's loss bins into the run's: element by element, the same sums;
- * restrict (the two never overlap) lets the compiler add them as vectors. */
-static inline void add_losses(double *restrict sum_J, const double *restrict step_J) {
+/* The step's loss bins lo..hi into the run's: element by element, the same
+ * sums; restrict (the two never overlap) lets the compiler add them as
+ * vectors. */
+static inline __attribute__((always_inline)) void add_losses(double *restrict sum_J,
+                                                             const double *restrict step_J,
+                                                             int lo, int hi) {
 #pragma GCC unroll 16
-  for (int i = 0; i < HEV_LOSS_N; i++) sum_J[i] += step_J[i];
+  for (int i = lo; i <= hi; i++) sum_J[i] += step_J[i];
 }
 
 /* The tyres' limits on the step's wheel force: traction up to the driven
@@ -367,9 +371,11 @@ static int adhesion_binds(hev_sim *s, double v_target) {
   return 0;
 }
 
-static void account(hev_sim *s, double v_target) {
+/* The booking of what every step has (road terms, distance, the mode,
+ * SOC and miss statistics) from the demand and the record o. */
+static inline __attribute__((always_inline)) void account_road(hev_sim *s, double v_target,
+                                                               const hev_pt_step *o) {
   const hev_demand *d = &s->d;
-  const hev_pt_step *o = &s->out;
   hev_summary *m = &s->sum;
   hev_audit *a = &m->audit;
   double vdt = d->v_mps * d->dt_s;
@@ -380,29 +386,62 @@ static void account(hev_sim *s, double v_target) {
   double w = d->force_N * vdt, wp = o->wheel_force_N * vdt;
   if (w > 0) a->traction_J += w; else a->braking_J -= w;
   if (wp < 0) a->regen_J -= wp;
-  a->fuel_J += o->fuel_J;
-  a->battery_J += o->batt_chem_J;
-  a->store_J += o->store_J;
-  add_losses(a->loss_J, o->loss_J);
-  m->fuel_kg += o->fuel_kg;
-  m->hydrogen_kg += o->h2_kg;
   m->distance_m += vdt;
   m->duration_s += d->dt_s;
   m->steps++;
-  m->engine_starts += o->engine_start;
   m->clipped_steps += o->clipped != 0;
   if (!s->opt.adhesion_limit) m->adhesion_steps += beyond_adhesion(s); /* followed anyway */
   if (o->mode >= 0 && o->mode < HEV_MODE_N) {
     m->mode_time_s[o->mode] += d->dt_s;
     if (w > 0) m->mode_energy_J[o->mode] += w;
   }
-  m->drive_mode_time_s[hev_drive_mode(o)] += d->dt_s;
   if (o->soc < m->soc_min) m->soc_min = o->soc;
   if (o->soc > m->soc_max) m->soc_max = o->soc;
   double miss = v_target - d->v1_mps; /* < 0: braking beyond adhesion */
   if (fabs(miss) > s->opt.miss_tol_mps) m->miss_steps++;
   if (fabs(miss) > m->miss_max_mps) m->miss_max_mps = fabs(miss);
   s->miss_sq += miss * miss;
+}
+
+static void account(hev_sim *s, double v_target) {
+  const hev_pt_step *o = &s->out;
+  hev_summary *m = &s->sum;
+  hev_audit *a = &m->audit;
+  account_road(s, v_target, o);
+  a->fuel_J += o->fuel_J;
+  a->battery_J += o->batt_chem_J;
+  a->store_J += o->store_J;
+  add_losses(a->loss_J, o->loss_J, 0, HEV_LOSS_N - 1);
+  m->fuel_kg += o->fuel_kg;
+  m->hydrogen_kg += o->h2_kg;
+  m->engine_starts += o->engine_start;
+  m->drive_mode_time_s[hev_drive_mode(o)] += s->d.dt_s;
+}
+
+/* account() of a kept record (s->rec, ops->kept's fields): the fields it
+ * never writes are +0 in it, so adding them would leave every sum as it is
+ * (+0 + +0 = +0). */
+static inline __attribute__((always_inline)) void account_kept(hev_sim *s, double v_target,
+                                                               int kind) {
+  const hev_pt_step *o = &s->rec;
+  hev_summary *m = &s->sum;
+  hev_audit *a = &m->audit;
+  account_road(s, v_target, o);
+  if (kind == HEV_KEPT_ELECTRIC) {
+    a->battery_J += o->batt_chem_J;
+    add_losses(a->loss_J, o->loss_J, HEV_LOSS_BRAKES, HEV_LOSS_GEARBOX);
+    add_losses(a->loss_J, o->loss_J, HEV_LOSS_AUX, HEV_LOSS_AUX);
+    /* hev_drive_mode of its modes: 1 (DM1) electric, else 0 */
+    m->drive_mode_time_s[o->mode == HEV_MODE_ELECTRIC] += s->d.dt_s;
+  } else { /* HEV_KEPT_ENGINE */
+    a->fuel_J += o->fuel_J;
+    add_losses(a->loss_J, o->loss_J, HEV_LOSS_BRAKES, HEV_LOSS_BRAKES);
+    add_losses(a->loss_J, o->loss_J, HEV_LOSS_GEARBOX, HEV_LOSS_AUX);
+    m->fuel_kg += o->fuel_kg;
+    m->engine_starts += o->engine_start;
+    /* hev_drive_mode of its modes: 2 (DM2) the engine, else 0 */
+    m->drive_mode_time_s[o->mode == HEV_MODE_ENGINE ? 2 : 0] += s->d.dt_s;
+  }
 }
 
 void hev_history_put(hev_history *h, int i, double t, double v_target, const hev_demand *d,
@@ -438,15 +477,27 @@ static void record(hev_sim *s, double t, double v_target) {
   hev_history_put(&s->hist, s->hist.n++, t, v_target, &s->d, &s->out, s->sum.distance_m);
 }
 
-int hev_sim_step(hev_sim *s) {
+static int step_failed(hev_sim *s, int rc) {
+  return hev_error_set(&s->err, rc, "%s at t=%.1f s: step failed (%s)", s->v.info.name, s->d.t_s,
+                       hev_strerror(rc));
+}
+
+/* Sample k's demand from the achieved speed at k - 1; its target speed. */
+static inline __attribute__((always_inline)) double step_demand(hev_sim *s) {
   const hev_cycle *c = s->cyc;
-  if (!c) return hev_error_set(&s->err, HEV_EINVAL, "hev_sim_step before hev_sim_init");
-  if (s->k >= c->n) return HEV_DONE;
   int k = s->k;
   double dt = c->time_s[k] - c->time_s[k - 1], v_target = c->speed_mps[k];
   double grade = 0.5 * (c->grade[k - 1] + c->grade[k]);
   s->d.t_s = c->time_s[k];
   make_demand(s, s->v_prev_mps, v_target, dt, grade);
+  return v_target;
+}
+
+int hev_sim_step(hev_sim *s) {
+  const hev_cycle *c = s->cyc;
+  if (!c) return hev_error_set(&s->err, HEV_EINVAL, "hev_sim_step before hev_sim_init");
+  if (s->k >= c->n) return HEV_DONE;
+  double v_target = step_demand(s);
   int rc, cut = 0;
   double v_goal = v_target; /* what the tyres allow; the miss is counted against the cycle */
   if (s->opt.adhesion_limit && adhesion_binds(s, v_target)) {
@@ -466,9 +517,7 @@ int hev_sim_step(hev_sim *s) {
     rc = s->ops->step(s->pt, &s->d, &s->out);
   }
   if (cut) s->out.clipped = 1; /* off the trace: the demand was beyond the powertrain */
-  if (rc != HEV_OK && rc != HEV_ELIMIT)
-    return hev_error_set(&s->err, rc, "%s at t=%.1f s: step failed (%s)", s->v.info.name,
-                         s->d.t_s, hev_strerror(rc));
+  if (rc != HEV_OK && rc != HEV_ELIMIT) return step_failed(s, rc);
   account(s, v_target);
   record(s, s->d.t_s, v_target);
   s->v_prev_mps = s->d.v1_mps;
@@ -516,8 +565,52 @@ void hev_sim_summary(const hev_sim *s, hev_summary *out) {
                      s->sum.steps ? s->out.soc : s->soc0, s->miss_sq);
 }
 
+/* One step with the powertrain's kept record: 1 if taken; 0 (nothing
+ * booked, the state as it was) for hev_sim_step to take it: beyond
+ * adhesion, or a step the powertrain refuses (HEV_ELIMIT); -1 when the step
+ * failed (s->err set as hev_sim_step sets it). */
+static inline __attribute__((always_inline)) int kept_step(hev_sim *s, int kind) {
+  double v_target = step_demand(s);
+  if (s->opt.adhesion_limit && beyond_adhesion(s)) return 0;
+  int rc = s->ops->step_kept(s->pt, &s->d, &s->rec);
+  if (rc == HEV_ELIMIT) return 0;
+  if (rc != HEV_OK) return step_failed(s, rc), -1;
+  account_kept(s, v_target, kind);
+  s->v_prev_mps = s->d.v1_mps;
+  s->k++;
+  return 1;
+}
+
+/* hev_sim_run's steps but the last through the powertrain's step_kept
+ * (kind: its HEV_KEPT_*, a constant in each of run_kept's calls); a step it
+ * does not take goes to hev_sim_step, and so does the last one, so s->out
+ * and s->d end as hev_sim_step leaves them. */
+static inline __attribute__((always_inline)) int kept_steps(hev_sim *s, int kind) {
+  memset(&s->rec, 0, sizeof s->rec);
+  int rc = HEV_OK;
+  while (rc == HEV_OK && s->k < s->cyc->n - 1) {
+    int taken = kept_step(s, kind);
+    if (taken < 0) rc = s->err.code;
+    else if (!taken) rc = hev_sim_step(s);
+  }
+  return rc;
+}
+
+/* Without history or a hook nothing reads a step's record but the
+ * booking: the kept steps, if the powertrain has them. */
+static int run_kept(hev_sim *s) {
+  const hev_powertrain_ops *ops = s->ops;
+  if (s->opt.history || s->hook || !ops->step_kept || !ops->kept) return HEV_OK;
+  switch (ops->kept(s->pt)) {
+  case HEV_KEPT_ELECTRIC: return kept_steps(s, HEV_KEPT_ELECTRIC);
+  case HEV_KEPT_ENGINE: return kept_steps(s, HEV_KEPT_ENGINE);
+  default: return HEV_OK;
+  }
+}
+
 int hev_sim_run(hev_sim *s, const hev_cycle *c, hev_summary *out) {
   int rc = hev_sim_init(s, c);
+  if (rc == HEV_OK) rc = run_kept(s);
   while (rc == HEV_OK) rc = hev_sim_step(s);
   if (rc != HEV_DONE) return rc;
   hev_sim_summary(s, out);
