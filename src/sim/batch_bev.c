@@ -4,9 +4,9 @@
  * gearbox of constant efficiency in gear 1 and a grid-loss motor, with the
  * same IEEE operations in the same order as motor.c (hev_motor_eval),
  * gearbox.c (input/output torque), battery.c (limits, step_power, advance)
- * and driveline.c (regeneration); -std=c11 keeps contraction off, and sqrt
- * and division round the same in lanes as in scalars, so a lane gets its
- * scalar run's numbers. Every branch of those functions is a select here;
+ * driveline.c (regeneration) and road.c (road load); -std=c11 keeps
+ * contraction off, and sqrt and division round the same in lanes as in
+ * scalars, so a lane gets its scalar run's numbers. Every branch of those functions is a select here;
  * the branches the scalar step would leave the trace or iterate on (the
  * powertrain short of the demand, the charge limit on regeneration, an
  * empty pack's drag, adhesion) mark the lane for hev_sim_run instead. */
@@ -49,6 +49,8 @@ struct hev__bbev {
   double regen_f, regen_v_min, r_m;
   int avx2; /* the AVX2 lanes (the processor has them and not set portable) */
   struct lanes *s; /* the lanes' state (aligned, owned) */
+  const hev_cycle *dist_c; /* the last cycle run and its distance (summaries) */
+  double dist_m;
 };
 
 /* The lanes' state and run sums: lane l is element l % VL of vector l / VL. */
@@ -250,48 +252,37 @@ INLINE vl leaves(vd F, vd t_p, vd t_r, vd tmax, vd elec, vd aux, vd pdis, vd pch
   return ((F > 0.0) & over) | ((F < 0.0) & chg) | ((F <= 0.0) & (elec > pdis));
 }
 
-INLINE void group_step(const hev__bbev *b, lanes *s, int g, const step_in *in) {
-  const hev__motor_view *m = &b->m;
-  double dt = in->dt, vm = in->vm, w_out = in->w_out;
-  vd F = s->F[g], aux = s->aux[g], z = {0}, ld, lc, pdis, pchg;
-  batt_bounds(&b->bt, s->soc[g], s->q[g], dt, &ld, &lc, &pdis, &pchg);
-  double w_m = w_out * b->ratio, aw = fabs(w_m);
-  vd wv = z + w_m, awv = z + aw;
-  vd tmax = aw > m->w_lim ? z : envelope(m->t_mot, m->pe_mot, awv);
-  vd tmin = aw > m->w_lim ? z : -envelope(m->t_gen, m->pe_gen, awv);
-  vd t_p, t_r, t_out, gl, loss, inv;
-  vd t_m = lane_torque(b, F, vm, w_out, tmin, &t_p, &t_r, &t_out, &gl);
+/* A group's step as bev_step gives it to sim.c's account(). */
+typedef struct group_out {
+  vd wf, t_m, gl, loss, inv, aux_W, aux_got, chem, bloss;
   vl clip;
-  vd elec = motor_at(m, wv, grid_row_of(m, w_m), t_m, tmax, tmin, &loss, &inv, &clip);
-  s->fail[g] = SEL(leaves(F, t_p, t_r, tmax, elec, aux, pdis, pchg), z + 1.0, s->fail[g]);
-  vl shed = elec + aux > pdis; /* the accessories shed (bev.c) */
-  vd room = pdis - elec, aux_W = SEL(shed, SEL(room > 0, room, z), aux);
-  vd chem, bloss, bus_W;
-  clip |= shed | batt_step(&b->bt, &s->soc[g], s->q[g], elec + aux_W, dt, ld, lc, &chem, &bloss,
-                           &bus_W);
-  vd wf = t_out / b->r_m, vdt = z + vm * dt, aux_got = bus_W - elec;
+} group_out;
+
+/* sim.c account() for the group: the audit, loss bins, modes and SOC range. */
+INLINE void group_book(lanes *s, int g, const step_in *in, const group_out *o) {
+  double dt = in->dt, vm = in->vm;
+  vd z = {0}, F = s->F[g], vdt = z + vm * dt, dtv = z + dt;
   s->aero[g] += s->f_aero[g] * vdt;
   s->roll[g] += s->f_roll[g] * vdt;
   s->grade[g] += s->f_gr[g] * vdt;
   s->kin[g] += s->f_in[g] * vdt + 0.0; /* no rotor energy in a BEV step */
-  vd w = F * vdt, wp = wf * vdt;
+  vd w = F * vdt, wp = o->wf * vdt;
   s->trac[g] += SEL(w > 0, w, z);
   s->brk[g] -= SEL(w > 0, z, w);
   s->regen[g] -= SEL(wp < 0, wp, z);
-  s->batt[g] += chem;
-  s->l_brk[g] += (wf - F) * vm * dt;
-  s->l_gb[g] += gl * dt;
-  s->l_mot[g] += loss * dt;
-  s->l_inv[g] += inv * dt;
-  s->l_aux[g] += SEL(aux_got < aux_W, SEL(aux_got > 0, aux_got, z), aux_W) * dt;
-  s->l_bat[g] += bloss;
+  s->batt[g] += o->chem;
+  s->l_brk[g] += (o->wf - F) * vm * dt;
+  s->l_gb[g] += o->gl * dt;
+  s->l_mot[g] += o->loss * dt;
+  s->l_inv[g] += o->inv * dt;
+  s->l_aux[g] += SEL(o->aux_got < o->aux_W, SEL(o->aux_got > 0, o->aux_got, z), o->aux_W) * dt;
+  s->l_bat[g] += o->bloss;
   s->dist[g] += vdt;
   s->dur[g] += dt;
-  s->clips[g] += SEL(clip, z + 1.0, z);
+  s->clips[g] += SEL(o->clip, z + 1.0, z);
   /* the mode: stop, electric (propelling), regen (t_m < 0), brake */
   vl stop = (vl){0} - (vm == 0.0), elec_m = ~stop & (F > 0.0);
-  vl regen = ~stop & ~elec_m & (t_m < 0.0), brake = ~stop & ~elec_m & ~regen;
-  vd dtv = z + dt;
+  vl regen = ~stop & ~elec_m & (o->t_m < 0.0), brake = ~stop & ~elec_m & ~regen;
   s->mt[0][g] += SEL(stop, dtv, z);
   s->mt[1][g] += SEL(elec_m, dtv, z);
   s->mt[2][g] += SEL(regen, dtv, z);
@@ -301,6 +292,28 @@ INLINE void group_step(const hev__bbev *b, lanes *s, int g, const step_in *in) {
   s->dm0[g] += SEL(elec_m, z, dtv);
   s->smin[g] = SEL(s->soc[g] < s->smin[g], s->soc[g], s->smin[g]);
   s->smax[g] = SEL(s->soc[g] > s->smax[g], s->soc[g], s->smax[g]);
+}
+
+/* bev_step for the group: the motor's torque and point, the lanes that
+ * leave, the accessories shed, the battery's step. */
+INLINE void group_step(const hev__bbev *b, lanes *s, int g, const step_in *in) {
+  const hev__motor_view *m = &b->m;
+  double dt = in->dt, w_m = in->w_out * b->ratio, aw = fabs(w_m);
+  vd F = s->F[g], aux = s->aux[g], z = {0}, ld, lc, pdis, pchg, t_p, t_r, t_out, bus_W;
+  batt_bounds(&b->bt, s->soc[g], s->q[g], dt, &ld, &lc, &pdis, &pchg);
+  vd tmax = aw > m->w_lim ? z : envelope(m->t_mot, m->pe_mot, z + aw);
+  vd tmin = aw > m->w_lim ? z : -envelope(m->t_gen, m->pe_gen, z + aw);
+  group_out o;
+  o.t_m = lane_torque(b, F, in->vm, in->w_out, tmin, &t_p, &t_r, &t_out, &o.gl);
+  vd elec = motor_at(m, z + w_m, grid_row_of(m, w_m), o.t_m, tmax, tmin, &o.loss, &o.inv, &o.clip);
+  s->fail[g] = SEL(leaves(F, t_p, t_r, tmax, elec, aux, pdis, pchg), z + 1.0, s->fail[g]);
+  vl shed = elec + aux > pdis; /* the accessories shed (bev.c) */
+  vd room = pdis - elec;
+  o.aux_W = SEL(shed, SEL(room > 0, room, z), aux);
+  o.clip |= shed | batt_step(&b->bt, &s->soc[g], s->q[g], elec + o.aux_W, dt, ld, lc, &o.chem,
+                             &o.bloss, &bus_W);
+  o.wf = t_out / b->r_m, o.aux_got = bus_W - elec;
+  group_book(s, g, in, &o);
 }
 
 /* road.c hev_road_load_N with its forces for a moving car (v > 0: the
@@ -471,11 +484,14 @@ void hev__bbev_run(hev__bbev *b, const hev__bbev_lane *lanes_in, int n, const he
     demand(b, lanes_in, s, n, &in, grade);
     step_run(b, s, &in);
   }
-  hev_cycle_stats cs; /* its distance as sim.c's cycle_distance_m sums it */
-  hev_cycle_stats_compute(c, &cs);
+  if (c != b->dist_c) { /* its distance as sim.c's cycle_distance_m sums it, once */
+    hev_cycle_stats cs;
+    hev_cycle_stats_compute(c, &cs);
+    b->dist_c = c, b->dist_m = cs.distance_m;
+  }
   for (int l = 0; l < n; l++) {
     ok[l] = AT(s->fail, l) == 0.0;
-    if (ok[l]) lane_summary(b, s, l, c->n - 1, soc0, c, cs.distance_m, &sum[l]);
+    if (ok[l]) lane_summary(b, s, l, c->n - 1, soc0, c, b->dist_m, &sum[l]);
   }
 }
 
