@@ -5,6 +5,7 @@
 #define HEVSIM_COMPONENT_VIEWS_H
 
 #include "hevsim/battery.h"
+#include "hevsim/engine.h"
 #include "hevsim/motor.h"
 
 /* A grid-loss motor (map or generic): envelope and bilinear loss grid as
@@ -33,5 +34,11 @@ typedef struct hev__battery_view {
 /* Fill *v; 0 when b is not simple or has Peukert (k != 1) or the thermal
  * model, else 1. */
 int hev__battery_view_of(const hev_battery *b, hev__battery_view *v);
+
+/* Speeds [*lo, *hi] (within idle..max) outside which g's full load cannot
+ * make p_W within 1e-9: tmax(w) w < p_W (1 - 1e-9) there, with a margin
+ * for round-off (the power split's scan at full power skips them). Empty
+ * (*lo > *hi) when no speed can. */
+void hev__engine_power_speeds(const hev_engine *g, double p_W, double *lo, double *hi);
 
 #endif

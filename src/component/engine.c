@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "component/component_views.h"
 #include "hevsim/root.h"
 #include "hevsim/units.h"
 
@@ -291,6 +292,37 @@ double hev_engine_torque_at_throttle(const hev_engine *g, double w, double throt
 }
 
 double hev_engine_power_max_W(const hev_engine *g) { return g->p_max; }
+
+/* The full-load power tmax(w) w over one piece [a, b] of the clamped curve
+ * where tmax is linear, t(a) at a and slope k: the largest of the ends and
+ * the quadratic's vertex inside (never below 0: tmax is nonneg_part). */
+static double piece_power_bound_W(double a, double b, double ta, double k) {
+  double c0 = ta - k * a, pa = ta * a, pb = (c0 + k * b) * b, hi = fmax(pa, pb);
+  if (k < 0) {
+    double wv = -c0 / (2 * k);
+    if (wv > a && wv < b) hi = fmax(hi, (c0 + k * wv) * wv);
+  }
+  return fmax(hi, 0.0);
+}
+
+/* Speeds [*lo, *hi] within idle..max outside which the full load cannot make
+ * p_W: the hull of the full-load curve's linear pieces (the table's cells,
+ * the constant ends) on which an upper bound of tmax(w) w (times 1 + 1e-9
+ * for round-off) reaches p_W (1 - 1e-9). Empty (*lo > *hi) if none. */
+void hev__engine_power_speeds(const hev_engine *g, double p_W, double *lo, double *hi) {
+  const hev_table1 *t = &g->full;
+  double thr = p_W * (1 - 1e-9), wa = g->w_idle, wb = g->w_max;
+  *lo = HUGE_VAL, *hi = -HUGE_VAL;
+  for (int i = -1; i < t->n; i++) { /* piece i: [x_i, x_{i+1}], -1 and n-1 the constant ends */
+    double a = i < 0 ? -HUGE_VAL : t->x[i], b = i + 1 < t->n ? t->x[i + 1] : HUGE_VAL;
+    a = fmax(a, wa), b = fmin(b, wb);
+    if (!(a <= b)) continue;
+    double k = i < 0 || i + 1 >= t->n ? 0.0 : (t->y[i + 1] - t->y[i]) / (t->x[i + 1] - t->x[i]);
+    double ta = i < 0 ? t->y[0] : i + 1 >= t->n ? t->y[t->n - 1] : t->y[i] + k * (a - t->x[i]);
+    if (piece_power_bound_W(a, b, ta, k) * (1 + 1e-9) < thr) continue;
+    *lo = fmin(*lo, a), *hi = fmax(*hi, b);
+  }
+}
 
 static int build_curves(hev_engine *g, hev_err *e) {
   hev_engine_params *p = &g->p;

@@ -1,6 +1,7 @@
 /* Engine: fuel against BSFC by hand, idle, cut-off, clipping, friction,
  * Willans line, default maps, optimal line against a brute-force scan. */
 #include "core/testutil.h"
+#include "component/component_views.h"
 #include "hevsim/engine.h"
 #include "hevsim/units.h"
 
@@ -655,6 +656,55 @@ static void test_golden_vs_gsl(void **state) {
   hev_engine_free(g);
 }
 
+/* hev__engine_power_speeds: every speed (a fine scan and the breakpoints)
+ * where the full load makes p (1 - 1e-9) or more lies inside the interval
+ * it gives, for the three built-in maps' generic curve and a table whose
+ * power peaks inside a cell (t = 150 - (90/350)(w - 300) N m on
+ * 300..650 rad/s: peak 50.16 kW at 441.7 rad/s, between the nodes'
+ * 45.0 / 39.0 kW); at full power the interval is a small part of
+ * idle..max (the table: exactly its peak's cell), and above it empty. */
+static void check_power_speeds(const hev_engine *g, double wi, double wm, double p, int *hits) {
+  double lo, hi;
+  hev__engine_power_speeds(g, p, &lo, &hi);
+  for (int n = 0; n <= 200000; n++) {
+    double w = wi + (wm - wi) * n / 200000.0;
+    if (hev_engine_torque_max_Nm(g, w) * w < p * (1 - 1e-9)) continue;
+    (*hits)++;
+    if (!(w >= lo && w <= hi)) fail_msg("P %.6g W at %.9g rad/s outside [%.9g, %.9g]", p, w, lo, hi);
+  }
+}
+
+static void test_power_speeds(void **state) {
+  (void)state;
+  for (int k = 0; k < 4; k++) {
+    static hev_engine_params p;
+    base_params(&p);
+    if (k < 3) p.default_map = k;
+    else {
+      p.full_load.n = 3;
+      p.full_load.x[0] = 80, p.full_load.x[1] = 300, p.full_load.x[2] = 650;
+      p.full_load.y[0] = 100, p.full_load.y[1] = 150, p.full_load.y[2] = 60;
+      double k1 = 90.0 / 350, wv = (150 + 300 * k1) / (2 * k1);
+      p.power_W = (150 - k1 * (wv - 300)) * wv;
+      p.speed_max_radps = 650;
+      assert_true(fabs(wv - 441.6667) < 1e-3 && fabs(p.power_W - 50160.7) < 1);
+    }
+    hev_engine *g = make(&p);
+    double wi = p.speed_idle_radps, wm = p.speed_max_radps, pm = hev_engine_power_max_W(g);
+    int hits = 0;
+    for (int i = 0; i < 5; i++) check_power_speeds(g, wi, wm, pm * (0.5 + 0.125 * i), &hits);
+    double lo, hi;
+    hev__engine_power_speeds(g, pm, &lo, &hi);
+    /* the generic curves: a small part; the table: its peak's cell (the hull is by piece) */
+    if (!(lo <= hi && (k < 3 ? hi - lo < 0.3 * (wm - wi) : lo == 300 && hi == 650)))
+      fail_msg("map %d: full power's speeds [%.6g, %.6g] of %.6g..%.6g", k, lo, hi, wi, wm);
+    hev__engine_power_speeds(g, pm * 1.01, &lo, &hi);
+    assert_true(lo > hi);
+    assert_true(hits > 1000);
+    hev_engine_free(g);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bsfc_hand),     cmocka_unit_test(test_rate_map_and_cutoff),
@@ -665,6 +715,7 @@ int main(void) {
       cmocka_unit_test(test_optimal_line),  cmocka_unit_test(test_si_alpha_mazda),
       cmocka_unit_test(test_knock_low_speed_hand),
       cmocka_unit_test(test_rejects),       cmocka_unit_test(test_golden_vs_gsl),       cmocka_unit_test(test_deactivation_hand),
+      cmocka_unit_test(test_power_speeds),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "component/component_views.h"
 #include "hevsim/battery.h"
 #include "hevsim/control_split.h"
 #include "hevsim/engine.h"
@@ -30,6 +31,9 @@ typedef struct split {
   hev_control_params ctl;
   hev_split_control_params sc;
   double r_m, aux_W, start_J, w_idle, w_max, w_mg1_max, p_eng_max, lhv_Jpkg;
+  /* engine speeds outside which full power cannot be made (hev__engine_power_speeds):
+     the least-loss scan at full power skips them */
+  double w_full_lo, w_full_hi;
   int engine_on;
   double start_time_s, start_left_J; /* a start's energy is drawn over start_time_s */
   double on_time_s;                  /* engine running since (propelling steps) */
@@ -98,6 +102,7 @@ static int split_create(const hev_vehicle_params *v, void **out, hev_err *e) {
   s->w_max = ep->speed_max_radps;
   s->w_mg1_max = v->generator.speed_max_radps;
   s->p_eng_max = hev_engine_power_max_W(s->eng);
+  hev__engine_power_speeds(s->eng, s->p_eng_max, &s->w_full_lo, &s->w_full_hi);
   s->j_e = ep->inertia_kgm2;
   s->j_g = v->generator.inertia_kgm2;
   s->cont1_W = v->generator.power_cont_W, s->tau1_s = v->generator.thermal_tau_s;
@@ -244,21 +249,35 @@ static int carrier_range(const split *s, double w_r, double *lo, double *hi) {
   return *lo <= *hi;
 }
 
+/* Whether point_loss_W may be finite at carrier speed w for power p: at
+ * full power (p >= p_eng_max) only within the speeds where the full load
+ * reaches it (hev__engine_power_speeds; elsewhere point_loss_W's first test
+ * returns HUGE_VAL), any speed below full power. */
+static int may_carry(const split *s, int at_full, double w) {
+  return !at_full || (w >= s->w_full_lo && w <= s->w_full_hi);
+}
+
 /* Least-loss engine speed for power p (split_control.engine_speed
  * least_loss): a grid of SPLIT_GRID carrier speeds over the allowed range,
  * then the best neighbourhood halved SPLIT_REFINE times. The powertrain
  * spins MG1 only as fast as the engine's efficiency gain pays for: at the
- * node (sun at rest) no power circulates. Returns 0 if no speed carries p. */
+ * node (sun at rest) no power circulates. Returns 0 if no speed carries p.
+ * Speeds that provably cannot (may_carry) are not evaluated: they would
+ * give HUGE_VAL, which never replaces the best. */
 #define SPLIT_GRID 16
 #define SPLIT_REFINE 5
 static int least_loss_point(const split *s, double p, double w_r, double t_ring, double t_m2,
                             split_pt *best) {
   double lo, hi;
   if (!(p > 0.0) || !carrier_range(s, w_r, &lo, &hi)) return 0;
+  int at_full = p >= s->p_eng_max;
+  if (at_full && (s->w_full_lo > hi || s->w_full_hi < lo)) return 0; /* no grid point can */
   double step = (hi - lo) / (SPLIT_GRID - 1), w_best = lo, c_best = HUGE_VAL;
   split_pt x;
   for (int i = 0; i < SPLIT_GRID; i++) {
-    double w = i == SPLIT_GRID - 1 ? hi : lo + i * step, c = point_loss_W(s, p, w, w_r, t_ring, t_m2, &x);
+    double w = i == SPLIT_GRID - 1 ? hi : lo + i * step;
+    if (!may_carry(s, at_full, w)) continue;
+    double c = point_loss_W(s, p, w, w_r, t_ring, t_m2, &x);
     if (c < c_best) c_best = c, w_best = w, *best = x;
   }
   if (!(c_best < HUGE_VAL)) return 0;
@@ -267,7 +286,7 @@ static int least_loss_point(const split *s, double p, double w_r, double t_ring,
     double w0 = w_best;
     for (int k = -1; k <= 1; k += 2) {
       double w = w0 + k * step;
-      if (w < lo || w > hi) continue;
+      if (w < lo || w > hi || !may_carry(s, at_full, w)) continue;
       double c = point_loss_W(s, p, w, w_r, t_ring, t_m2, &x);
       if (c < c_best) c_best = c, w_best = w, *best = x;
     }
