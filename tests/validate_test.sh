@@ -588,4 +588,48 @@ assert lin < 0.97 * rows["US06"]["simulated"], (lin, rows["US06"]["simulated"])
 PY
 check "hybrid HWFET/US06 rows are hevsim run's J1711 balanced figure (the 30/70 % linear fit is > 3 % low on the P2's US06)" $?
 
+# Where validate_map.c takes a maker's fact over a vehicles.csv column (the transmission by make
+# and model, the through-the-road hybrids' motor axle, the McLaren P1's layout), every row of that
+# configuration says which column, what it became and why (text and JSON alike); other rows not.
+"$hevsim" validate --vehicles data/validation/vehicles.csv --results data/validation/results.csv \
+  --json > "$tmp/facts.json" 2> /dev/null &&
+python3 - "$tmp/facts.json" <<'PY'
+import json, sys
+rows = json.load(open(sys.argv[1]))["rows"]
+want = {"PHEV_2014_MCLAREN_P1_3.8_7AT": ["trans_code 'A' -> a DCT (McLaren P1", "hybrid_layout (empty) -> p1 (McLaren P1"],
+        "PHEV_2014_PORSCHE_PANAMERA_S_E-HYBRID_3.0_8AM": ["trans_code 'AMS' -> a converter automatic (Porsche"],
+        "PHEV_2015_PORSCHE_CAYENNE_S_E-HYBRID_3.0_8AM": ["trans_code 'AM' -> a converter automatic (Porsche"],
+        "HEV_2014_ACURA_RLX_HYBRID_3.5_7AT": ["trans_code 'SA' -> a DCT (Acura RLX"],
+        "PHEV_2014_BMW_I8_1.5_6AT": ["drive '4-Wheel Drive' -> motor axle front (BMW i8"],
+        "PHEV_2017_VOLVO_XC90_T8_8AT_RLA": ["drive 'All Wheel Drive' -> motor axle rear (Volvo T8"],
+        "PHEV_2017_VOLVO_XC90_T8_8AT_RLB": ["drive 'All Wheel Drive' -> motor axle rear (Volvo T8"]}
+seen = set()
+for r in rows:
+    facts = want.get(r["id"])
+    if facts is None:
+        assert "replaced by the maker" not in r["note"], (r["id"], r["note"])
+        continue
+    seen.add(r["id"])
+    assert "columns replaced by the maker's description: " in r["note"], r["note"]
+    for f in facts: assert f in r["note"], (r["id"], f, r["note"])
+    assert len(facts) == r["note"].count(" -> "), r["note"]
+assert seen == set(want), seen
+PY
+[ $? -eq 0 ] &&
+# a given hybrid_layout column is the row's own: no layout fact then, the transmission one stays
+python3 - data/validation/vehicles.csv "$tmp/lay.csv" <<'PY' &&
+import csv, sys
+r = list(csv.DictReader(open(sys.argv[1])))
+f = list(r[0].keys()) + ["hybrid_layout"]
+w = csv.DictWriter(open(sys.argv[2], "w", newline=""), fieldnames=f)
+w.writeheader()
+for x in r:
+    x["hybrid_layout"] = "p1" if x["make"] == "McLaren" else ""
+    w.writerow(x)
+PY
+"$hevsim" validate --vehicles "$tmp/lay.csv" --results data/validation/results.csv > "$tmp/lay.txt" 2> /dev/null &&
+grep "MCLAREN_P1.*FTP75" "$tmp/lay.txt" | grep -q "trans_code 'A' -> a DCT" &&
+! grep "MCLAREN_P1" "$tmp/lay.txt" | grep -q "hybrid_layout (empty)"
+check "validate: a column replaced by a maker's fact is named in every row's note of that configuration (transmission, motor axle, P1 layout), no other row's" $?
+
 echo "1..$n"

@@ -64,7 +64,7 @@ typedef struct hev_val_row {
                               DC energy, which the cycle's DC energy is booked with (0: the
                               derived pack cannot complete it, single-cycle bookkeeping) */
   int ok;                  /* 0: not simulated (note says why) */
-  char note[352];
+  char note[512];
 } hev_val_row;
 
 /* The best wall-to-wheel efficiency a BEV can have on a cycle, aux load
@@ -125,6 +125,16 @@ void hev_val_free(hev_val_result *r);
  * start from the same table): a row as column-name/value pairs. */
 int hev_val_ratings_from_row(const char *const *names, const char *const *values, int ncol,
                              int diesel, hev_ratings *r, int *cls, hev_err *e);
+/* Where hev_val_ratings_from_row replaces what a column of the row gives by
+ * a maker's published description (validate_map.c: the transmission of
+ * Porsche's Panamera / Cayenne hybrids, the McLaren P1 and the Acura RLX
+ * Sport Hybrid by make and model; the P1's layout, p1, with hybrid_layout
+ * empty; the BMW i8's and Volvo T8's motor axle with motor_axle empty, where
+ * the drive column says all-wheel drive): "NAME 'value' -> what (why)" (an
+ * empty cell "NAME (empty) -> ..."),
+ * "; " between them, into buf (empty: none; cut at n). Returns how many. */
+int hev_val_row_facts(const char *const *names, const char *const *values, int ncol, char *buf,
+                      size_t n);
 
 /* Writers: the row table and summary as text, as one JSON object
  * {"rows": [...], "summary": [...]}, and the rows and summary as CSV. */

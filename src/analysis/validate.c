@@ -383,13 +383,15 @@ static int find_cols(const val_table *t, const char *path, cols *c, hev_err *e) 
   return HEV_OK;
 }
 
-/* One vehicles.csv row through the ratings path. */
+/* One vehicles.csv row through the ratings path; facts: the columns a
+ * maker's description replaced (hev_val_row_facts), for the rows' notes. */
 static int build_row(const val_table *vt, int i, const val_table *rt, const cols *c, int *cls,
-                     hev_vehicle_params *v, hev_err *e) {
+                     hev_vehicle_params *v, char *facts, size_t nf, hev_err *e) {
   const char *vals[256];
   const char *id = hev__val_cell(vt, i, hev__val_col(vt, "id"));
   for (int j = 0; j < vt->ncol && j < 256; j++) vals[j] = hev__val_cell(vt, i, j);
   hev_ratings rat;
+  hev_val_row_facts((const char *const *)vt->cell, vals, vt->ncol, facts, nf);
   int rc = hev_val_ratings_from_row((const char *const *)vt->cell, vals, vt->ncol,
                                     is_diesel(rt, c, id), &rat, cls, e);
   if (!rc) rc = hev_ratings_derive(&rat, id, v, NULL, e);
@@ -449,6 +451,17 @@ static int sets_unused(const hev_val_options *o, const int *used, const char *vp
   return HEV_OK;
 }
 
+/* Rows first.. of one configuration: the columns its maker's description
+ * replaced, in each note (no silent override). */
+static void note_facts(hev_val_result *r, int first, const char *facts) {
+  for (int i = first; *facts && i < r->n; i++) {
+    hev_val_row *w = &r->rows[i];
+    size_t len = strlen(w->note);
+    snprintf(w->note + len, sizeof w->note - len, "%scolumns replaced by the maker's "
+             "description: %s", len ? "; " : "", facts);
+  }
+}
+
 static int run_all(const val_table *vt, const char *vpath, const val_table *rt, const cols *c,
                    const hev_val_options *o, hev_val_result *r, hev_err *e) {
   int used[HEV_VAL_SET_MAX] = {0};
@@ -459,7 +472,8 @@ static int run_all(const val_table *vt, const char *vpath, const val_table *rt, 
     hev_vehicle_params v;
     hev_err be = {0};
     int cls = HEV_VAL_CONV;
-    int rc = build_row(vt, i, rt, c, &cls, &v, &be);
+    char facts[320];
+    int rc = build_row(vt, i, rt, c, &cls, &v, facts, sizeof facts, &be);
     if (rc == HEV_OK && o->charger_efficiency > 0) v.battery.charger_efficiency = o->charger_efficiency;
     if (rc == HEV_OK && apply_sets(o, cls, &v, used, &be))
       return hev_error_set(e, HEV_EINVAL, "%s:%d: %s: %s", vpath, vt->line[i],
@@ -468,7 +482,9 @@ static int run_all(const val_table *vt, const char *vpath, const val_table *rt, 
       return hev_error_set(e, HEV_EINVAL, "%s:%d: %s", vpath, vt->line[i], be.msg);
     char msg[200];
     snprintf(msg, sizeof msg, "%.60s:%d: %.120s", vpath, vt->line[i], be.msg);
+    int first = r->n;
     rc = run_vehicle(rt, c, hev__val_cell(vt, i, idc), cls, &v, rc ? msg : NULL, r, e);
+    if (!rc) note_facts(r, first, facts);
     if (rc) return rc;
     /* The wall figure's charger efficiency: the option, else the first BEV's
        (the ratings path gives every BEV the same). */

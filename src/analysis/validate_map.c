@@ -170,10 +170,15 @@ static int motor_on_crank(const rowview *v) {
  * the rear). EPA codes them all-wheel drive, but only the machine's axle
  * brakes electrically (ratings.motor_axle; the regeneration rule takes that
  * axle's share). */
-static int motor_axle_of(const rowview *v) {
+static int motor_axle_of(const rowview *v, const char **why) {
   static const char *const bmw[] = {"BMW", NULL}, *const volvo[] = {"Volvo", NULL};
-  if (make_is(v, bmw) && model_starts(v, "I8")) return HEV_RATINGS_MOTOR_AXLE_FRONT;
-  if (make_is(v, volvo) && contains(get(v, "model"), "T8")) return HEV_RATINGS_MOTOR_AXLE_REAR;
+  *why = NULL;
+  if (make_is(v, bmw) && model_starts(v, "I8"))
+    return *why = "motor axle front (BMW i8: engine and gearbox on the rear axle, the traction "
+                  "motor on the front)", HEV_RATINGS_MOTOR_AXLE_FRONT;
+  if (make_is(v, volvo) && contains(get(v, "model"), "T8"))
+    return *why = "motor axle rear (Volvo T8 Twin Engine: engine on the front axle, electric "
+                  "rear axle drive)", HEV_RATINGS_MOTOR_AXLE_REAR;
   return HEV_RATINGS_MOTOR_AXLE_DRIVE;
 }
 
@@ -181,8 +186,8 @@ static int motor_axle_of(const rowview *v) {
  * model as above) names the traction machine's axle where the maker's
  * description gives it, as hybrid_layout names the layout. */
 static int motor_axle_col(const rowview *v, int cls, int *axle, hev_err *e) {
-  const char *c = get(v, "motor_axle");
-  if (!*c) return *axle = motor_axle_of(v), HEV_OK;
+  const char *c = get(v, "motor_axle"), *why;
+  if (!*c) return *axle = motor_axle_of(v, &why), HEV_OK;
   if (cls != HEV_VAL_HEV && cls != HEV_VAL_PHEV)
     return hev_error_set(e, HEV_EINVAL, "column motor_axle: '%s' given for a %s row (only HEV "
                          "and PHEV rows have a traction machine of their own)", c,
@@ -218,19 +223,21 @@ static int motor_axle_col(const rowview *v, int cls, int *axle, hev_err *e) {
  * "eliminates the need for a torque converter"). These Porsches and VW's Touareg Hybrid keep the
  * automatic's converter behind the motor, which validate does not give them
  * (ratings.torque_converter: docs/validation.md, PHEV, fifth session). */
-static void trans_of_model(const rowview *v, int cls, int *t) {
-  static const char *const porsche[] = {"Porsche", NULL}, *const mclaren[] = {"McLaren", NULL},
-                           *const acura[] = {"Acura", NULL};
-  if (cls != HEV_VAL_HEV && cls != HEV_VAL_PHEV) return;
+static const char *trans_of_model(const rowview *v, int cls, int *t) {
+  static const char *const porsche[] = {"Porsche", NULL}, *const acura[] = {"Acura", NULL};
+  if (cls != HEV_VAL_HEV && cls != HEV_VAL_PHEV) return NULL;
   double year = 0;
   num(v, "model_year", &year, 0, NULL);
   if (make_is(v, porsche) && (model_starts(v, "Panamera") || model_starts(v, "Cayenne")) &&
       contains(get(v, "model"), "hybrid") && year > 0 && year <= 2016)
-    *t = HEV_TRANS_AT;
-  else if (make_is(v, mclaren) && model_starts(v, "P1"))
-    *t = HEV_TRANS_DCT;
-  else if (make_is(v, acura) && model_starts(v, "RLX") && contains(get(v, "model"), "hybrid"))
-    *t = HEV_TRANS_DCT;
+    return *t = HEV_TRANS_AT, "a converter automatic (Porsche's Panamera / Cayenne hybrids of "
+                              "MY2011-16: the Aisin eight-speed Tiptronic S)";
+  if (motor_on_crank(v))
+    return *t = HEV_TRANS_DCT, "a DCT (McLaren P1: the dual-clutch seven-speed gearbox)";
+  if (make_is(v, acura) && model_starts(v, "RLX") && contains(get(v, "model"), "hybrid"))
+    return *t = HEV_TRANS_DCT, "a DCT (Acura RLX Sport Hybrid: motor-integrated seven-speed DCT, "
+                               "no converter)";
+  return NULL;
 }
 
 static int arch_of(const rowview *v, int cls, int trans, double kw, double disp_L, int *position) {
@@ -335,7 +342,7 @@ int hev_val_ratings_from_row(const char *const *names, const char *const *values
   double gears = 0, disp = 0, kw = 0, fd = 0, nv = 0;
   int rc = class_of(get(&v, "powertrain"), cls, e);
   if (!rc) rc = trans_of(get(&v, "trans_code"), *cls, &r->transmission, e);
-  if (!rc) trans_of_model(&v, *cls, &r->transmission);
+  if (!rc) (void)trans_of_model(&v, *cls, &r->transmission);
   if (!rc) rc = num(&v, "etw_kg", &r->mass_kg, 1, e);
   if (!rc) rc = num(&v, "F0_N", &r->a_N, 1, e);
   if (!rc) rc = num(&v, "F1_N_per_mps", &r->b_N_per_mps, 1, e);
@@ -363,4 +370,30 @@ int hev_val_ratings_from_row(const char *const *names, const char *const *values
   r->final_drive = fd;
   r->nv_rpm_per_mph = nv;
   return deactivation_of(&v, *cls, r->transmission, r->engine_tech, &r->cylinder_deactivation, e);
+}
+
+/* One replaced column for hev_val_row_facts: "column 'value' -> what", "; "
+ * between them. */
+static void fact(char *buf, size_t n, const char *column, const char *value, const char *what) {
+  size_t len = strlen(buf);
+  if (len < n)
+    snprintf(buf + len, n - len, "%s%s %s%s%s -> %s", len ? "; " : "", column, *value ? "'" : "",
+             *value ? value : "(empty)", *value ? "'" : "", what);
+}
+
+int hev_val_row_facts(const char *const *names, const char *const *values, int ncol, char *buf,
+                      size_t n) {
+  rowview v = {names, values, ncol};
+  int cls = -1, t, k = 0;
+  const char *why;
+  if (n) buf[0] = 0;
+  if (class_of(get(&v, "powertrain"), &cls, NULL) || (cls != HEV_VAL_HEV && cls != HEV_VAL_PHEV))
+    return 0;
+  if ((why = trans_of_model(&v, cls, &t))) fact(buf, n, "trans_code", get(&v, "trans_code"), why), k++;
+  if (!*get(&v, "hybrid_layout") && motor_on_crank(&v))
+    fact(buf, n, "hybrid_layout", "", "p1 (McLaren P1: the motor on the crank, no clutch between "
+         "it and the engine)"), k++;
+  if (!*get(&v, "motor_axle") && (motor_axle_of(&v, &why), why))
+    fact(buf, n, "drive", get(&v, "drive"), why), k++;
+  return k;
 }
