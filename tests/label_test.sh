@@ -71,22 +71,16 @@ assert abs(ube/ec-m['range_city_mi']) < 1e-9*ube/ec
 for k in ('city', 'highway'): assert abs(m['wall_kWh_per_100mi_'+k]*m['range_'+k+'_mi']/100-m['recharge_kWh']) < 1e-9*m['recharge_kWh']"
 check "label BEV by hand: wall city from the FTP-75 through the charger, MPGe, range 0.7 x 55/45 of the multi-cycle test's" $?
 
-# A plug-in hybrid's label (40 CFR 600.311-12): its charge-sustaining fuel label plus the
-# plug-in values, recomputed here by hand from cd-udds (city) and cd-hwfet (highway): Rcda =
-# Rcdc x (FC_cs - FC_cd) / FC_cs from their phases, x 0.7 and 55/45 (600.311-12(j)(4)(i),
-# 600.115-11); the CD wall energy = the CD cycles' battery energy / 0.86; the multi-day
-# individual UF of 600.116-12(c)(5) Table 5 (ND 399) at 0.7 x Rcda, and the UF-weighted
-# combined of 600.311-12(e)(3) in gasoline-equivalent gallons (33.705 kWh/gal). A hybrid
-# without a charge-depleting controller (prius-like) has no plug-in values.
-"$hevsim" label phev-parallel --json > "$tmp/p.json" 2>/dev/null &&
-"$hevsim" label phev-parallel > "$tmp/p.txt" 2>/dev/null &&
-"$hevsim" test cd-udds phev-parallel --json > "$tmp/cd.json" 2>/dev/null &&
-"$hevsim" test cd-hwfet phev-parallel --json > "$tmp/ch.json" 2>/dev/null &&
-"$hevsim" label prius-like --json > "$tmp/pl.json" 2>/dev/null &&
+# phev_by_hand VEHICLE [--set ...]: the label's plug-in values against cd-udds and cd-hwfet
+phev_by_hand() {
+"$hevsim" label "$@" --json > "$tmp/p.json" 2>/dev/null &&
+"$hevsim" label "$@" > "$tmp/p.txt" 2>/dev/null &&
+"$hevsim" test cd-udds "$@" --json > "$tmp/cd.json" 2>/dev/null &&
+"$hevsim" test cd-hwfet "$@" --json > "$tmp/ch.json" 2>/dev/null &&
 grep -q "plug-in (40 CFR 600.311-12" "$tmp/p.txt" &&
 python3 -c "
-import json, math; l=json.load(open('$tmp/p.json')); q=l['phev']; pl=json.load(open('$tmp/pl.json'))
-assert pl['plug_in'] is False and pl['phev'] is None and l['plug_in'] is True
+import json, math; l=json.load(open('$tmp/p.json')); q=l['phev']
+assert l['plug_in'] is True
 c=[14.86, 2.965, -84.05, 153.7, -43.59, -96.94, 14.47, 91.70, -46.36]; d=json.load(open('$tmp/cd.json')); x=d['cd_range_mi']/399
 uf=1-math.exp(-sum(k*x**(j+1) for j, k in enumerate(c))); assert abs(uf-d['utility_factor']) < 1e-12
 p=d['phases'][0]; assert p['name'] == 'charge_depleting' and abs(p['distance_mi']-d['cd_range_mi']) < 1e-12
@@ -110,7 +104,21 @@ want['uf_wall_kWh_per_100mi']=c55([uf[i]*kwh[i]/0.7 for i in (0, 1)])
 want['uf_gal_per_100mi']=c55([uf[i]*gal[i]/0.7+(1-uf[i])*100/cs[i] for i in (0, 1)])
 want['uf_mpge']=1/c55([uf[i]*(kwh[i]/33.705+gal[i])/70+(1-uf[i])/cs[i] for i in (0, 1)])
 for k, v in want.items(): assert abs(q[k]-v) < 1e-9*abs(v), (k, q[k], v)
-assert 0.2 < uf[0] < 0.9 and q['uf_mpge'] > q['cs_mpg'] and q['cd_mpge'] > q['uf_mpge']" &&
+assert 0 < uf[0] < 1 and q['uf_mpge'] > q['cs_mpg'] and q['cd_mpge'] > q['uf_mpge']"
+}
+
+# A plug-in hybrid's label (40 CFR 600.311-12): its charge-sustaining fuel label plus the
+# plug-in values, recomputed here by hand from cd-udds (city) and cd-hwfet (highway): Rcda =
+# Rcdc x (FC_cs - FC_cd) / FC_cs from their phases, x 0.7 and 55/45 (600.311-12(j)(4)(i),
+# 600.115-11); the CD wall energy = the CD cycles' battery energy / 0.86; the multi-day
+# individual UF of 600.116-12(c)(5) Table 5 (ND 399) at 0.7 x Rcda, and the UF-weighted
+# combined of 600.311-12(e)(3) in gasoline-equivalent gallons (33.705 kWh/gal). A hybrid
+# without a plug (prius-like, battery.plug_in false) has no plug-in values.
+"$hevsim" label prius-like --json > "$tmp/pl.json" 2>/dev/null &&
+python3 -c "
+import json; pl=json.load(open('$tmp/pl.json')); assert pl['plug_in'] is False and pl['phev'] is None" &&
+phev_by_hand phev-parallel &&
+python3 -c "import json; d=json.load(open('$tmp/p.json')); assert 0.2 < d['phev']['uf_city'] < 0.9" &&
 # --charger-efficiency is the plug-in values' charger too (it was not: they kept the battery's 0.86)
 "$hevsim" label phev-parallel --charger-efficiency 0.93 --json > "$tmp/p93.json" 2>/dev/null &&
 python3 -c "
@@ -118,6 +126,23 @@ import json; a=json.load(open('$tmp/p.json'))['phev']; b=json.load(open('$tmp/p9
 for k in ('cd_wall_kWh_per_100mi', 'uf_wall_kWh_per_100mi'): assert abs(b[k]*0.93-a[k]*0.86) < 1e-9*a[k], k
 assert b['cd_range_mi'] == a['cd_range_mi'] and b['cd_mpge'] > a['cd_mpge']"
 check "label PHEV: plug-in values of 600.311-12 by hand from cd-udds and cd-hwfet (Rcda, 0.7, 55/45, multi-day UF, UF-weighted MPGe), --charger-efficiency honoured; cd-udds UF and recharge by hand" $?
+
+# The plug (battery.plug_in) on the other hybrid layouts whose controllers deplete a full pack:
+# a power split (a Prius Prime-like prius-like: 5.18 kWh, SOC target 0.25, EV to 135 km/h; its
+# 27 kW pack starts the engine in the first mile, a blended depletion) and a series hybrid on the
+# thermostat strategy (a Volt-like series-lecture: 13.0 kWh, engine off above 0.35, on below 0.3:
+# electric for the first 40.9 mi): the same label values by hand from their cd-udds and cd-hwfet
+phev_by_hand prius-like --set battery.plug_in=true --set battery.capacity_Ah=25.7 \
+  --set battery.soc_max=0.9 --set battery.soc_min=0.15 --set battery.soc_init=0.9 \
+  --set split_control.soc_target=0.25 --set split_control.soc_ev_min=0.2 \
+  --set split_control.ev_speed_max_kmh=135 --set split_control.engine_on_power_kW=45 \
+  --set split_control.engine_off_power_kW=35
+check "label: a power-split plug-in (battery.plug_in) gets the 600.311-12 plug-in values, by hand from its cd-udds and cd-hwfet" $?
+phev_by_hand series-lecture --set battery.plug_in=true --set battery.capacity_Ah=43.1 \
+  --set battery.soc_max=0.9 --set battery.soc_init=0.9 --set series_control.strategy=thermostat \
+  --set series_control.soc_low=0.3 --set series_control.soc_high=0.35 &&
+python3 -c "import json; d=json.load(open('$tmp/p.json'))['phev']; assert d['all_electric_range_mi'] > 20, d"
+check "label: a series plug-in on the thermostat strategy (battery.plug_in) gets them too, its all-electric range before the engine's first start" $?
 
 "$hevsim" label midsize-sedan --json --report "$tmp/label.html" > "$tmp/r.json" 2>/dev/null &&
 python3 -c "

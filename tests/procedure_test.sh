@@ -366,6 +366,27 @@ json "$tmp/big.json" "d['range_end_reached'] is False and d['csc_end_mi'] > 1000
 json "$tmp/big-label.json" "d['range_method'].startswith('usable energy') and d['mct_range_city_mi'] is None"
 check "range-mct that does not deplete the pack within 1000 mi is said; the label keeps the usable-energy range" $?
 
+# The plug is the vehicle file's (battery.plug_in): the charge-depleting tests refuse a hybrid
+# without one (its first UDDS's drain from soc_max was counted as charge depletion: prius-like
+# 7.5 mi, UF 0.243); a plug-in whose controller cannot deplete a full pack, a depleting controller
+# without a plug, and the key where it means nothing (a BEV always has a plug) are refused by name.
+"$hevsim" test cd-udds prius-like > "$tmp/nopl.out" 2> "$tmp/err"
+[ $? -eq 1 ] && [ ! -s "$tmp/nopl.out" ] && grep -q "prius-like has no plug (battery.plug_in is false)" "$tmp/err"
+check "cd-udds on a hybrid without a plug is refused naming battery.plug_in (exit 1)" $?
+ok_pl=0
+"$hevsim" test cd-hwfet prius-like --set battery.plug_in=true --set split_control.soc_target=0.85 > /dev/null 2> "$tmp/err"
+[ $? -eq 2 ] && grep -q "battery.plug_in: the controller sustains the charge at SOC 0.85 (split_control.soc_target), not below battery.soc_max 0.8" "$tmp/err" || ok_pl=1
+"$hevsim" test cd-udds series-lecture --set battery.plug_in=true > /dev/null 2> "$tmp/err"
+[ $? -eq 2 ] && grep -q "series_control.strategy max_soc runs the engine with the demand at any SOC" "$tmp/err" || ok_pl=1
+"$hevsim" test ftp75 phev-parallel --set battery.plug_in=false > /dev/null 2> "$tmp/err"
+[ $? -eq 2 ] && grep -q "parallel_control.charge_depleting: a controller that depletes the charge first is a plug-in's: set battery.plug_in: true" "$tmp/err" || ok_pl=1
+"$hevsim" test range-udds midsize-bev --set battery.plug_in=true > /dev/null 2> "$tmp/err"
+[ $? -eq 2 ] && grep -q "battery.plug_in' is given but not read" "$tmp/err" || ok_pl=1
+"$hevsim" vehicles new parallel --set ratings.mass_kg=1600 --set ratings.engine_power_kW=110 > "$tmp/par.yaml" 2> /dev/null &&
+grep -q "^# battery.plug_in: false: the ratings say nothing of a plug" "$tmp/par.yaml" && grep -q "^  plug_in: false  # hybrids: the pack charges from the grid" "$tmp/par.yaml" || ok_pl=1
+[ $ok_pl -eq 0 ]
+check "battery.plug_in refused by name where the controller cannot deplete (SOC target above soc_max, series max_soc), a depleting controller without it, on a BEV; vehicles new prints it with its rule" $?
+
 # A fuel-cell car's hydrogen is neither fuel nor wall electricity: every
 # procedure refuses it (its FTP came out as 0 mpg, its multi-cycle range
 # negative, with exit 0).

@@ -57,5 +57,6 @@ battery:
   soc_init: 0.95
   soc_min: 0.1
   soc_max: 0.95
+  plug_in: true             # charged from the grid (the label's 600.311-12 plug-in values)
   p_max_discharge_kW: 100   # assumed
   p_max_charge_kW: 50       # assumed

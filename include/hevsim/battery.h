@@ -42,6 +42,8 @@ typedef struct hev_battery_params {
   double soc_init, soc_min, soc_max;
   double coulombic_eff;      /* on charge, (0, 1] */
   double charger_efficiency; /* wall AC -> stored energy (plug-in charging) */
+  int plug_in;               /* a hybrid's pack charges from the grid (plug-in hybrid): the
+                                charge-depleting tests and the label's plug-in values */
   double peukert_k;          /* >= 1; 1 = no rate effect */
   double peukert_rate_s;     /* hours of the rated discharge (C/20: 20 h), s */
   double i_max_discharge_A, i_max_charge_A; /* cell; 0 = no limit */

@@ -101,8 +101,8 @@ typedef struct hev_label {
   double usable_kWh, range_mi;
   int range_method;
   double mct_range_city_mi, mct_range_highway_mi; /* unadjusted, 0 without the MCT */
-  /* A plug-in hybrid (parallel_control.charge_depleting: its controller
-     depletes the charge before it sustains it, which only a plug-in does):
+  /* A plug-in hybrid (battery.plug_in; its controller, of any hybrid
+     layout, sustains the charge below soc_max):
      the charge-sustaining label above plus the plug-in values, from cd-udds
      and cd-hwfet (their JSON's figures in phev_in) */
   int plug_in;

@@ -205,9 +205,9 @@ int hev_label_compute(const hev_vehicle_params *v, const hev_proc_options *o, he
   l->has_fuel = v->present[HEV_SEC_ENGINE];
   l->has_battery = v->present[HEV_SEC_BATTERY];
   l->diesel = l->has_fuel && v->engine.fuel == HEV_FUEL_DIESEL;
-  /* a vehicle file has no "plug" key: a controller that depletes the charge
-     before sustaining it is a plug-in's (parallel_control.charge_depleting) */
-  l->plug_in = l->has_fuel && l->has_battery && v->parallel_control.charge_depleting;
+  /* a plug-in hybrid says so (battery.plug_in; its controller then
+     sustains the charge below soc_max: vehicle.c's check) */
+  l->plug_in = l->has_fuel && l->has_battery && v->battery.plug_in;
   enum { FTP, HW, US06, SC03, COLD, N };
   static const int proc[N] = {HEV_PROC_FTP75, HEV_PROC_HWFET, HEV_PROC_US06, HEV_PROC_SC03,
                               HEV_PROC_COLD_FTP};

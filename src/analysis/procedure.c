@@ -316,6 +316,14 @@ static int cd_test(proc_ctx *c, hev_proc_result *r, const char *cycle, int maxc,
   const char *proc = hev_procedure_name(r->procedure);
   if (!c->has_battery || !c->has_engine)
     return hev_error_set(e, HEV_EINVAL, "%s: needs a vehicle with a battery and an engine", proc);
+  /* A hybrid without a plug starts no test full: from battery.soc_max its
+     first cycle's drain toward its SOC target was counted as charge
+     depletion (prius-like 7.5 mi, UF 0.243). */
+  if (!c->v.battery.plug_in)
+    return hev_error_set(e, HEV_EINVAL, "%s: %s has no plug (battery.plug_in is false): the "
+                         "charge-depleting tests are for plug-in hybrids, charged from the grid "
+                         "to battery.soc_max (set battery.plug_in: true for one)", proc,
+                         c->v.info.name);
   if (c->gearbox_cold) /* its electric part is priced in fuel (gearbox_off_fuel_J), not in the pack */
     return hev_error_set(e, HEV_EINVAL, "thermal.gearbox_model: not in %s (a hybrid's cold "
                          "gearbox driven from the pack is booked as fuel, not as battery energy): "

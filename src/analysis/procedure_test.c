@@ -65,7 +65,7 @@ static int applies(const hev_vehicle_params *v, int p) {
   if (v->info.architecture == HEV_ARCH_FUELCELL) return 0;
   if (p == HEV_PROC_RANGE_UDDS || p == HEV_PROC_RANGE_HWFET || p == HEV_PROC_RANGE_MCT)
     return batt && !eng;
-  return p == HEV_PROC_CD_UDDS || p == HEV_PROC_CD_HWFET ? batt && eng : 1;
+  return p == HEV_PROC_CD_UDDS || p == HEV_PROC_CD_HWFET ? batt && eng && v->battery.plug_in : 1;
 }
 
 static void audit_phases(const char *veh, int p, const hev_proc_result *r) {
@@ -104,6 +104,12 @@ static void test_audit_closes(void **state) {
   for (int i = 0; i < hev_vehicle_builtin_count(); i++) {
     const char *veh = hev_vehicle_builtin_name(i);
     hev_vehicle_params *v = load(veh);
+    /* the charge-depleting tests' audit on every hybrid layout whose
+       controller can deplete a full pack, each given a plug (battery.plug_in;
+       not series-lecture's max_soc strategy, vehicle.c refuses it) */
+    if (v->present[HEV_SEC_ENGINE] && v->present[HEV_SEC_BATTERY] &&
+        !(v->info.architecture == HEV_ARCH_SERIES && v->series_control.strategy == HEV_SERIES_MAX_SOC))
+      v->battery.plug_in = 1;
     for (int p = 0; p < HEV_PROC_N; p++) {
       hev_err e = {0};
       int rc = hev_procedure_run(v, p, NULL, r, &e);
@@ -116,9 +122,10 @@ static void test_audit_closes(void **state) {
     if (v->present[HEV_SEC_ENGINE]) audit_ptc(veh, v, r);
     free(v);
   }
-  /* 3 BEVs x 8 (less the e-rickshaw's MCT), the conventional car's 5, six
-     hybrids x 7 (cd-udds and cd-hwfet included), none of the 3 fuel-cell cars' */
-  assert_int_equal(ran, 3 * 8 - 1 + 5 + 6 * 7);
+  /* 3 BEVs x 8 (less the e-rickshaw's MCT), the conventional car's 5, five
+     hybrids with a plug x 7 (cd-udds and cd-hwfet included), series-lecture's
+     5, none of the 3 fuel-cell cars' */
+  assert_int_equal(ran, 3 * 8 - 1 + 5 + 5 * 7 + 5);
   free(r);
 }
 
@@ -518,7 +525,9 @@ static void test_cold_gearbox_parallel(void **state) {
     HEV_CHECK_REL(ph->sum.audit.fuel_J - ph->gearbox_fuel_J, h->phase[k].sum.audit.fuel_J, 1e-12);
   }
   assert_true(r->result_mpg < h->result_mpg);
-  /* not in a charge-depleting test: its electric part would not reach the pack */
+  /* not in a charge-depleting test: its electric part would not reach the pack
+     (given a plug, battery.plug_in, which the test needs first) */
+  v->battery.plug_in = 1;
   HEV_CHECK_RC(hev_procedure_run(v, HEV_PROC_CD_UDDS, NULL, r, &e), HEV_EINVAL);
   assert_non_null(strstr(e.msg, "thermal.gearbox_model"));
   free(v);
@@ -696,6 +705,11 @@ static void test_range(void **state) {
      weighted figures the sustaining cycle's (its range and recharge were
      that cycle's 7.45 mi and pack energy) */
   v = load("mild-hybrid");
+  /* a hybrid without a plug: refused naming the key (its first UDDS's drain
+     from soc_max was counted as charge depletion) */
+  HEV_CHECK_RC(hev_procedure_run(v, HEV_PROC_CD_UDDS, NULL, r, &e), HEV_EINVAL);
+  assert_non_null(strstr(e.msg, "battery.plug_in"));
+  v->battery.plug_in = 1;
   if (hev_procedure_run(v, HEV_PROC_CD_UDDS, NULL, r, &e)) fail_msg("%s", e.msg);
   assert_int_equal(r->nphases, 1);
   assert_true(r->cd_range_mi == 0 && r->recharge_kWh == 0 && r->utility_factor == 0);

@@ -163,6 +163,13 @@ static const hev_param battery_params[] = {
        "2013 Ford Focus Electric" charging tests; ../shared/validation README). */
     REAL("charger_efficiency", charger_efficiency, 1, 0.3, 1, 0.86, "",
          "wall (AC) to stored energy when plugged in: charger and charge loss"),
+    /* A hybrid's plug: what a vehicle file says, not what its controller
+       does (a power split or a series hybrid depletes toward its SOC target
+       from a full pack too); a BEV always charges from the grid. */
+    {.key = "plug_in", .type = HEV_P_BOOL, .offset = OFF(plug_in), .scale = 1, .def = 0,
+     .unit = "", .help = "hybrids: the pack charges from the grid (a plug-in hybrid): hevsim "
+     "test cd-udds / cd-hwfet run it and the label gives its 40 CFR 600.311-12 plug-in values; "
+     "its controller must sustain the charge below soc_max"},
     REAL("peukert_k", peukert_k, 1, 1, 3, 1.0, "",
          "Peukert exponent; 1 = capacity independent of rate"),
     /* Lead-acid capacity is conventionally rated at the 20 h rate (C/20). */

@@ -62,8 +62,8 @@ static json_t *phev_json(const hev_label *l) {
 
 /* range_method of a fuel vehicle: its label's figures are fuel only. */
 #define HEV_LABEL_NO_RANGE                                                                        \
-  "none: a fuel vehicle's label (a hybrid charge sustaining, not a plug-in: no "                \
-  "charge-depleting controller, parallel_control.charge_depleting)"
+  "none: a fuel vehicle's label (a hybrid charge sustaining, not a plug-in: "                   \
+  "battery.plug_in false)"
 
 int hev_label_write_json(FILE *f, const hev_label *l) {
   json_t *o = json_object();
@@ -125,7 +125,7 @@ int hev_label_write_text(FILE *f, const hev_label *l) {
     if (l->plug_in) phev_text(f, &l->phev);
     else if (l->has_battery)
       fprintf(f, "a hybrid: rated charge sustaining (SAE J1711); no electric range or MPGe (a "
-                 "plug-in's controller depletes its charge first: parallel_control.charge_depleting)\n");
+                 "plug-in says battery.plug_in: true, then cd-udds and cd-hwfet give them)\n");
   } else {
     fprintf(f, "wall energy (charger %.0f %%): city %.1f, highway %.1f, combined %.1f kWh/100 mi "
                "unadjusted, %.1f adjusted\n",

@@ -222,6 +222,10 @@ static void hybrid_battery(const hev_ratings *r, hev_vehicle_params *v, double m
   }
   battery_rules(v, kwh * HEV_J_PER_KWH, pw, n);
   v->battery.soc_init = 0.6, v->battery.soc_min = 0.3, v->battery.soc_max = 0.8;
+  v->battery.plug_in = 0;
+  hev__rule(n, "battery.plug_in", "false: the ratings say nothing of a plug (validate's PHEV rows "
+            "are charge-sustaining tests); true for a plug-in hybrid (cd-udds, cd-hwfet and the "
+            "label's plug-in values)");
   electric_compressor_rule(v, n);
 }
 

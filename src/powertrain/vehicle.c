@@ -8,6 +8,7 @@
 #include "core/embedded.h"
 #include "powertrain/bus_link.h"
 #include "powertrain/parallel_clutch.h"
+#include "powertrain/plug_in.h"
 #include "hevsim/paramfile.h"
 #include "hevsim/units.h"
 
@@ -401,6 +402,7 @@ int hev_vehicle_check(const hev_vehicle_params *v, hev_err *e) {
   }
   if (battery_bus(v) && hev__bus_check(v, e)) return hev_error_prefix(e, "vehicle '%s': ", v->info.name);
   if (catalyst_heating_speed(v, e)) return hev_error_prefix(e, "vehicle '%s': ", v->info.name);
+  if (hev__plug_in_check(v, e)) return hev_error_prefix(e, "vehicle '%s': ", v->info.name);
   if (v->present[HEV_SEC_CLUTCH] && v->info.architecture == HEV_ARCH_PARALLEL &&
       hev__par_clutch_check(v, e))
     return hev_error_prefix(e, "vehicle '%s': ", v->info.name);

@@ -237,6 +237,9 @@ static const read_rule rules[] = {
      "architecture is conventional or parallel with a manual or automatic gearbox and .gearbox_model is true"},
     {&hev_thermal_schema, "hybrid_warmup_K hybrid_catalyst_heating_s hybrid_catalyst_heating_rpm hybrid_heat_ambient_K", thermal_hybrid,
      "the vehicle has an engine and a battery (a hybrid)"},
+    {&hev_battery_schema, "plug_in", thermal_hybrid,
+     "the vehicle has an engine and a battery (a hybrid; a battery electric vehicle always charges "
+     "from the grid)"},
     {&hev_body_schema, "drag_coefficient frontal_area_m2 rolling_c0 rolling_c1_s2pm2 air_density_kgpm3", road_physics,
      ".road_load is physics"},
     {&hev_body_schema, "coast_a_N coast_b_N_per_mps coast_c_N_per_mps2", road_abc, ".road_load is abc"},
