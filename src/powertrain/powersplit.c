@@ -34,6 +34,12 @@ typedef struct split {
   /* engine speeds outside which full power cannot be made (hev__engine_power_speeds):
      the least-loss scan at full power skips them */
   double w_full_lo, w_full_hi;
+  /* the least of MG1's and MG2's loss grids together (hev__motor_view_of),
+     floor_ok when both machines are grid machines with inverter factors >= 0:
+     then a point's bus power is at least its machines' mechanical power +
+     loss_floor_W + aux (least_loss_point's bound) */
+  double loss_floor_W;
+  int floor_ok;
   int engine_on;
   double start_time_s, start_left_J; /* a start's energy is drawn over start_time_s */
   double on_time_s;                  /* engine running since (propelling steps) */
@@ -69,6 +75,17 @@ static void split_destroy(void *p) {
   hev_gearbox_free(s->gb);
   hev_root_ws_free(s->root);
   free(s);
+}
+
+/* Adds the least node of m's loss grid to *sum (bilinear values lie between
+ * their cell's nodes); 0 when m has no grid (DC) or an inverter factor < 0. */
+static int grid_floor_W(const hev_motor *m, double *sum) {
+  hev__motor_view v;
+  if (!hev__motor_view_of(m, &v) || !(v.inv_mot_f >= 0 && v.inv_gen_f >= 0)) return 0;
+  double lo = v.loss_W[0];
+  for (int i = 1; i < v.nw * v.nt; i++) lo = v.loss_W[i] < lo ? v.loss_W[i] : lo;
+  *sum += lo;
+  return isfinite(lo);
 }
 
 static int split_create(const hev_vehicle_params *v, void **out, hev_err *e) {
@@ -108,6 +125,7 @@ static int split_create(const hev_vehicle_params *v, void **out, hev_err *e) {
   s->cont1_W = v->generator.power_cont_W, s->tau1_s = v->generator.thermal_tau_s;
   s->cont2_W = v->motor.power_cont_W, s->tau2_s = v->motor.thermal_tau_s;
   s->has_cont = s->cont1_W > 0 || s->cont2_W > 0;
+  s->floor_ok = grid_floor_W(s->mg1, &s->loss_floor_W) && grid_floor_W(s->mg2, &s->loss_floor_W);
   *out = s;
   return HEV_OK;
 }
@@ -181,11 +199,11 @@ static void start_advance(split *s, int on, double drawn_J) {
   s->start_left_J = on ? (s->engine_on ? s->start_left_J : s->start_J) - drawn_J : 0.0;
 }
 
-/* Engine at carrier speed w_c and torque t (clipped to its full load tmax
- * there; on: engine running), MG1 reacting, MG2 torque t_m2 (NAN: make up
- * ring torque t_ring). */
-static void operate_at_tmax(const split *s, int on, double w_c, double t, double tmax, double w_r,
-                            double t_ring, double t_m2, split_pt *x) {
+/* The planetary set's half of operate_at_tmax: engine at carrier speed w_c
+ * and torque t (clipped to its full load tmax there; on: engine running),
+ * the set's speeds and torques, less engine torque where MG1 cannot hold it. */
+static void operate_set(const split *s, int on, double w_c, double t, double tmax, double w_r,
+                        split_pt *x) {
   x->shifted = 0; /* set below when MG1 cannot hold the engine's torque */
   x->w[HEV_PG_RING] = w_r;
   x->w[HEV_PG_CARRIER] = on ? w_c : 0.0;
@@ -206,11 +224,30 @@ static void operate_at_tmax(const split *s, int on, double w_c, double t, double
     x->shifted = 1;
     hev_planetary_torques(&s->pg, HEV_PG_CARRIER, t_e, x->w, &x->po, NULL);
   }
+}
+
+/* MG2's torque: t_m2, or (NAN) what makes up ring torque t_ring after the set. */
+static double mg2_torque_Nm(const split *s, const split_pt *x, double t_ring, double t_m2) {
+  return isnan(t_m2) ? (t_ring + x->po.torque_Nm[HEV_PG_RING]) / s->sc.mg2_ratio : t_m2;
+}
+
+/* The machines' half: MG1 reacting at the sun, MG2 torque t_m2 (NAN: make
+ * up ring torque t_ring). */
+static void operate_machines(const split *s, double w_r, double t_ring, double t_m2, split_pt *x) {
   hev_motor_eval(s->mg1, x->w[HEV_PG_SUN], x->po.torque_Nm[HEV_PG_SUN], &x->g1);
   double from_set = -x->po.torque_Nm[HEV_PG_RING], k = s->sc.mg2_ratio;
   if (isnan(t_m2)) t_m2 = (t_ring - from_set) / k;
   hev_motor_eval(s->mg2, w_r * k, t_m2, &x->m2);
   x->ring_Nm = from_set + x->m2.torque_Nm * k;
+}
+
+/* Engine at carrier speed w_c and torque t (clipped to its full load tmax
+ * there; on: engine running), MG1 reacting, MG2 torque t_m2 (NAN: make up
+ * ring torque t_ring). */
+static void operate_at_tmax(const split *s, int on, double w_c, double t, double tmax, double w_r,
+                            double t_ring, double t_m2, split_pt *x) {
+  operate_set(s, on, w_c, t, tmax, w_r, x);
+  operate_machines(s, w_r, t_ring, t_m2, x);
 }
 
 static void operate_at(const split *s, int on, double w_c, double t, double w_r, double t_ring,
@@ -221,23 +258,54 @@ static void operate_at(const split *s, int on, double w_c, double t, double w_r,
 
 static double bus_W(const split *s, const split_pt *x);
 
+/* point_loss_below_W's first half: the engine and the set at carrier speed w_c
+ * for power p into *x; 0 when the point is out already (the engine's full
+ * load cannot make p beyond the 1e-9 tolerance, or MG1 cannot hold it). */
+static int point_set(const split *s, double p, double w_c, double w_r, split_pt *x) {
+  /* Beyond the full load the engine makes tmax w_c (operate_set clips to it,
+     w_c is within idle..max so the engine keeps that speed): short of p by
+     more than the tolerance below means out, without the point. */
+  double tmax = hev_engine_torque_max_Nm(s->eng, w_c);
+  if (p / w_c > tmax && tmax * w_c < p * (1 - 1e-9)) return 0;
+  operate_set(s, 1, w_c, p / w_c, tmax, w_r, x);
+  return !(x->shifted || x->eo.clipped || x->eo.mech_W < p * (1 - 1e-9));
+}
+
+/* The second half: the machines, and the point's loss (HUGE_VAL when one clips). */
+static double point_machines(const split *s, double w_r, double t_ring, double t_m2, split_pt *x) {
+  operate_machines(s, w_r, t_ring, t_m2, x);
+  if (x->g1.clipped || x->m2.clipped) return HUGE_VAL;
+  return x->eo.fuel_W + bus_W(s, x);
+}
+
+/* A lower bound of point_machines' loss from point_set's half alone: fuel
+ * + both machines' mechanical power + their loss grids' floor + aux (each
+ * machine's electric power is its mechanical power + a grid loss >= its
+ * floor + an inverter loss >= 0), less a round-off margin far above the
+ * sums' (1e-9 of the terms' magnitudes + 1 uW); -HUGE_VAL without a floor. */
+static double loss_bound_W(const split *s, const split_pt *x, double w_r, double t_ring,
+                           double t_m2) {
+  if (!s->floor_ok) return -HUGE_VAL;
+  double m1 = x->po.torque_Nm[HEV_PG_SUN] * x->w[HEV_PG_SUN];
+  double m2 = mg2_torque_Nm(s, x, t_ring, t_m2) * (w_r * s->sc.mg2_ratio);
+  double f = x->eo.fuel_W, b = f + m1 + m2 + s->aux_W + s->loss_floor_W;
+  double margin = 1e-9 * (fabs(f) + fabs(m1) + fabs(m2) + fabs(s->aux_W) + fabs(s->loss_floor_W)) + 1e-6;
+  b -= margin;
+  return b == b ? b : -HUGE_VAL; /* NaN: no bound */
+}
+
 /* Total system loss of a point making engine power p, up to a constant:
  * fuel power + net bus power (at a fixed ring demand and engine power, that
  * is engine + MG1 + MG2 + inverter + planetary losses); HUGE_VAL when the
- * engine or MG1 cannot carry p there or a machine clips. */
-static double point_loss_W(const split *s, double p, double w_c, double w_r, double t_ring,
-                           double t_m2, split_pt *x) {
-  /* Beyond the full load the engine makes tmax w_c (operate_at clips to it,
-     w_c is within idle..max so the engine keeps that speed): short of p by
-     more than the tolerance below means HUGE_VAL without the point. */
-  double tmax = hev_engine_torque_max_Nm(s->eng, w_c);
-  if (p / w_c > tmax && tmax * w_c < p * (1 - 1e-9)) return HUGE_VAL;
+ * engine or MG1 cannot carry p there or a machine clips, and (without the
+ * machines evaluated) when its loss_bound_W exceeds c_best, so that it
+ * could neither beat nor tie c_best (HUGE_VAL: every point in full). */
+static double point_loss_below_W(const split *s, double p, double w_c, double w_r, double t_ring,
+                                 double t_m2, double c_best, split_pt *x) {
   x->shifted = 0;
-  operate_at_tmax(s, 1, w_c, p / w_c, tmax, w_r, t_ring, t_m2, x);
-  if (x->shifted || x->eo.clipped || x->g1.clipped || x->m2.clipped ||
-      x->eo.mech_W < p * (1 - 1e-9))
+  if (!point_set(s, p, w_c, w_r, x) || loss_bound_W(s, x, w_r, t_ring, t_m2) > c_best)
     return HUGE_VAL;
-  return x->eo.fuel_W + bus_W(s, x);
+  return point_machines(s, w_r, t_ring, t_m2, x);
 }
 
 /* Carrier speeds MG1's speed limit allows at ring speed w_r (Willis),
@@ -249,9 +317,9 @@ static int carrier_range(const split *s, double w_r, double *lo, double *hi) {
   return *lo <= *hi;
 }
 
-/* Whether point_loss_W may be finite at carrier speed w for power p: at
+/* Whether point_loss_below_W may be finite at carrier speed w for power p: at
  * full power (p >= p_eng_max) only within the speeds where the full load
- * reaches it (hev__engine_power_speeds; elsewhere point_loss_W's first test
+ * reaches it (hev__engine_power_speeds; elsewhere point_set's first test
  * returns HUGE_VAL), any speed below full power. */
 static int may_carry(const split *s, int at_full, double w) {
   return !at_full || (w >= s->w_full_lo && w <= s->w_full_hi);
@@ -262,8 +330,11 @@ static int may_carry(const split *s, int at_full, double w) {
  * then the best neighbourhood halved SPLIT_REFINE times. The powertrain
  * spins MG1 only as fast as the engine's efficiency gain pays for: at the
  * node (sun at rest) no power circulates. Returns 0 if no speed carries p.
- * Speeds that provably cannot (may_carry) are not evaluated: they would
- * give HUGE_VAL, which never replaces the best. */
+ * The best is the first grid speed of least loss, as a scan in speed order
+ * finds it; speeds that provably cannot carry p (may_carry) or whose
+ * loss_bound_W exceeds the best so far are not evaluated in full (they
+ * could neither beat nor tie it): the grid's engine-and-set halves first,
+ * then their machines in order of the bound. */
 #define SPLIT_GRID 16
 #define SPLIT_REFINE 5
 static int least_loss_point(const split *s, double p, double w_r, double t_ring, double t_m2,
@@ -272,22 +343,34 @@ static int least_loss_point(const split *s, double p, double w_r, double t_ring,
   if (!(p > 0.0) || !carrier_range(s, w_r, &lo, &hi)) return 0;
   int at_full = p >= s->p_eng_max;
   if (at_full && (s->w_full_lo > hi || s->w_full_hi < lo)) return 0; /* no grid point can */
-  double step = (hi - lo) / (SPLIT_GRID - 1), w_best = lo, c_best = HUGE_VAL;
-  split_pt x;
+  double step = (hi - lo) / (SPLIT_GRID - 1), w_best = lo, c_best = HUGE_VAL, lb[SPLIT_GRID];
+  split_pt g[SPLIT_GRID];
+  int order[SPLIT_GRID], n = 0, i_best = -1;
   for (int i = 0; i < SPLIT_GRID; i++) {
     double w = i == SPLIT_GRID - 1 ? hi : lo + i * step;
-    if (!may_carry(s, at_full, w)) continue;
-    double c = point_loss_W(s, p, w, w_r, t_ring, t_m2, &x);
-    if (c < c_best) c_best = c, w_best = w, *best = x;
+    g[i].shifted = 0;
+    if (!may_carry(s, at_full, w) || !point_set(s, p, w, w_r, &g[i])) continue;
+    lb[i] = loss_bound_W(s, &g[i], w_r, t_ring, t_m2);
+    int j = n++;
+    for (; j > 0 && lb[order[j - 1]] > lb[i]; j--) order[j] = order[j - 1]; /* stable: ties by speed */
+    order[j] = i;
   }
-  if (!(c_best < HUGE_VAL)) return 0;
+  for (int j = 0; j < n && !(lb[order[j]] > c_best); j++) {
+    int i = order[j];
+    double c = point_machines(s, w_r, t_ring, t_m2, &g[i]);
+    if (c < c_best || (c == c_best && c < HUGE_VAL && i < i_best)) c_best = c, i_best = i;
+  }
+  if (i_best < 0) return 0;
+  *best = g[i_best];
+  w_best = i_best == SPLIT_GRID - 1 ? hi : lo + i_best * step;
+  split_pt x;
   for (int r = 0; r < SPLIT_REFINE && step > 0.0; r++) {
     step *= 0.5;
     double w0 = w_best;
     for (int k = -1; k <= 1; k += 2) {
       double w = w0 + k * step;
       if (w < lo || w > hi || !may_carry(s, at_full, w)) continue;
-      double c = point_loss_W(s, p, w, w_r, t_ring, t_m2, &x);
+      double c = point_loss_below_W(s, p, w, w_r, t_ring, t_m2, c_best, &x);
       if (c < c_best) c_best = c, w_best = w, *best = x;
     }
   }

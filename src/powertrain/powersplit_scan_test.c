@@ -1,7 +1,9 @@
-/* The power split's least-loss scan (powersplit.c point_loss_W) rejects a
- * carrier speed where the engine's full load cannot make the power without
- * evaluating the point; against the reference (the whole point evaluated,
- * kept here as ref_point_loss_W) it gives the same bits, and the chosen
+/* The power split's least-loss scan (powersplit.c point_loss_below_W)
+ * rejects a carrier speed where the engine's full load cannot make the
+ * power without evaluating the point; against the reference (the whole
+ * point evaluated, kept here as ref_point_loss_W) it gives the same bits,
+ * the bound that lets least_loss_point skip a point's machines
+ * (loss_bound_W) is below every evaluated point's loss, and the chosen
  * point of least_loss_point is the same, over engine powers up to the
  * maximum, ring speeds and ring torques, with MG2's torque given or made up. */
 #include "core/testutil.h"
@@ -45,6 +47,7 @@ static void test_rejection_matches_reference(void **state) {
   void *pp;
   if (split_create(v, &pp, &e)) fail_msg("%s", e.msg);
   split *s = pp;
+  assert_true(s->floor_ok); /* both machines are grid machines: the bound is in use */
   int rejected = 0, evaluated = 0;
   for (int ip = 1; ip <= 40; ip++) {
     double p = s->p_eng_max * (ip == 40 ? 1.0 : ip / 39.3);
@@ -57,9 +60,12 @@ static void test_rejection_matches_reference(void **state) {
         for (int iw = 0; iw <= 50; iw++) {
           double w_c = iw == 50 ? hi : lo + (hi - lo) * iw / 50.0;
           split_pt x, y;
-          double c = point_loss_W(s, p, w_c, w_r, t_ring, t_m2, &x);
+          double c = point_loss_below_W(s, p, w_c, w_r, t_ring, t_m2, HUGE_VAL, &x);
           double r = ref_point_loss_W(s, p, w_c, w_r, t_ring, t_m2, &y);
           if (!(c == r)) fail_msg("p %.17g w_c %.17g w_r %.17g: %.17g vs reference %.17g", p, w_c, w_r, c, r);
+          if (c < HUGE_VAL && !(loss_bound_W(s, &x, w_r, t_ring, t_m2) <= c))
+            fail_msg("p %.17g w_c %.17g: bound %.17g above the loss %.17g", p, w_c,
+                     loss_bound_W(s, &x, w_r, t_ring, t_m2), c);
           if (c < HUGE_VAL) same_pt(&x, &y), evaluated++;
           else rejected++;
         }
