@@ -574,7 +574,7 @@ typedef struct lane_row {
  * interp_cell's int as a double: trunc(x) clamped to 0..i_top is the int
  * of x clamped to 0..x_top (NaN: 0), computed beside x's clamp. */
 __attribute__((always_inline)) static inline vd lanes_cost(const lane_k *K, const lane_row *r, vd s1,
-                                                           vl *ok) {
+                                                           int clear, vl *ok) {
   vd x = (s1 - K->lo) * K->inv_h, zero, one, top, itop, inf_v, ja, jb;
   lanes_splat(0.0, &zero), lanes_splat(1.0, &one), lanes_splat(K->x_top, &top);
   lanes_splat(K->i_top, &itop), lanes_splat(INF, &inf_v);
@@ -586,6 +586,10 @@ __attribute__((always_inline)) static inline vd lanes_cost(const lane_k *K, cons
   vd f = x - iid;
   f = SEL(f < 0.0, zero, f);
   lanes_load(r->J, iid, &ja, &jb);
+  if (clear) { /* no lane's cell holds the boundary or an INF (lanes_cand) */
+    *ok &= m;
+    return ja + f * (jb - ja);
+  }
   vl inb = iid <= r->cell;
   if (lanes_any(&inb)) { /* the boundary inside the cell: interpolate from it */
     vd sb = K->lo + iid * K->h + K->h, den = sb - r->b, bj;
@@ -620,59 +624,73 @@ static inline vd lanes_over(const lane_pts *P, const lane_k *K, const lane_row *
                             lane_over *O, vl *ok) {
   if (!O->have[on][g]) {
     vl m = (vl)_mm256_set1_epi64x(-1);
-    O->jn[on][g] = lanes_cost(K, r, P->s_over[g], &m);
+    O->jn[on][g] = lanes_cost(K, r, P->s_over[g], 0, &m);
     O->ok[on][g] = m, O->have[on][g] = 1;
   }
   *ok = O->ok[on][g];
   return O->jn[on][g];
 }
 
+/* Candidate m at lane group g of P (lanes_cand's body; clear: see there). */
+__attribute__((always_inline)) static inline void lanes_try(const lane_pts *P, const lane_k *K, int g,
+                                                            const lane_row *r, int on, const cand *m,
+                                                            vd p, vd fuel, vl jj, int dis, int clear,
+                                                            lane_over *O, vd *best, vl *arg) {
+  vl ok;
+  vd v;
+  if (!dis && m->p < P->p_over[g]) {
+    if (!m->clamp) return;
+    v = fuel + lanes_over(P, K, r, on, g, O, &ok);
+  } else {
+    vd s1 = lanes_soc_next(P, K, g, p, dis, m->clamp, &ok);
+    v = fuel + lanes_cost(K, r, s1, clear, &ok);
+  }
+  vl upd = ok & (v < best[g]);
+  best[g] = SEL(upd, v, best[g]);
+  arg[g] = (arg[g] & ~upd) | (jj & upd);
+}
+
 /* Candidate m at lane groups g0..ng-1 of P, row r0 (index on): its cost
  * and index where it is allowed and below the group's best (the candidates
  * come in their order: the first of equal costs is kept, as best_cands
  * keeps it). A charge below a group's p_over is beyond the bound in every
- * lane: refused there, or (clamp) at s_over's cost. */
+ * lane: refused there, or (clamp) at s_over's cost. A charge's next SOC is
+ * at or above its point's, so from group g_clear on (dis: none) its cells
+ * lie above the row's boundary cell and its last INF (sweep_block_var):
+ * lanes_cost without those tests. */
 __attribute__((always_inline)) static inline void lanes_cand(const lane_pts *P, const lane_k *K, int g0,
-                                                             int ng, const jrow *r0, int on,
-                                                             const cand *m, int dis, lane_over *O,
-                                                             vd *best, vl *arg) {
+                                                             int ng, int g_clear, const jrow *r0,
+                                                             int on, const cand *m, int dis,
+                                                             lane_over *O, vd *best, vl *arg) {
   lane_row r = {r0->J, r0->b, r0->b_eps, r0->bJ, r0->cell};
   vd p, fuel;
   vl jj;
   lanes_splat(m->p, &p), lanes_splat(m->fuel, &fuel);
   for (int l = 0; l < DP_VL; l++) jj[l] = m->j;
-  int clamp = m->clamp;
-  for (int g = g0; g < ng; g++) {
-    vl ok;
-    vd v;
-    if (!dis && m->p < P->p_over[g]) {
-      if (!clamp) continue;
-      v = fuel + lanes_over(P, K, &r, on, g, O, &ok);
-    } else {
-      vd s1 = lanes_soc_next(P, K, g, p, dis, clamp, &ok);
-      v = fuel + lanes_cost(K, &r, s1, &ok);
-    }
-    vl upd = ok & (v < best[g]);
-    best[g] = SEL(upd, v, best[g]);
-    arg[g] = (arg[g] & ~upd) | (jj & upd);
-  }
+  int gc = dis || g_clear > ng ? ng : g_clear < g0 ? g0 : g_clear;
+  for (int g = g0; g < gc; g++) lanes_try(P, K, g, &r, on, m, p, fuel, jj, dis, 0, O, best, arg);
+  for (int g = gc; g < ng; g++) lanes_try(P, K, g, &r, on, m, p, fuel, jj, dis, 1, O, best, arg);
 }
 
 /* Grid points i0..i1-1 of row (k, e), a step before the last, E and R
  * varying: the n candidates cs outside, in their order, lane groups
- * inside. Writes only J and pol at (k, e, i0..i1-1). */
+ * inside; clear_pt: the next rows' clear_from. Writes only J and pol at
+ * (k, e, i0..i1-1). */
 static void sweep_block_var(hev_dp *dp, int k, int e, int i0, int i1, double bnd,
-                            const jrow rows[2], const cand *cs, int n, const pt_cache *pc) {
+                            const jrow rows[2], const int clear_pt[2], const cand *cs, int n,
+                            const pt_cache *pc) {
   lane_pts P;
   lane_over O;
   lanes_fill(dp, pc, i0, i1, bnd, &P);
   memset(O.have, 0, sizeof O.have);
   const lane_k K = lanes_k(dp, &P);
-  int ng = (i1 - i0 + DP_VL - 1) / DP_VL, g0 = P.g0;
+  int ng = (i1 - i0 + DP_VL - 1) / DP_VL, g0 = P.g0, gc[2];
+  for (int r = 0; r < 2; r++) /* the first group whose first point is at or above clear_pt */
+    gc[r] = clear_pt[r] <= i0 ? 0 : (clear_pt[r] - i0 + DP_VL - 1) / DP_VL;
   for (int j = 0; j < n; j++) {
     int on = cs[j].on;
-    if (cs[j].p >= 0.0) lanes_cand(&P, &K, g0, ng, &rows[on], on, &cs[j], 1, &O, P.best, P.arg);
-    else lanes_cand(&P, &K, g0, ng, &rows[on], on, &cs[j], 0, &O, P.best, P.arg);
+    if (cs[j].p >= 0.0) lanes_cand(&P, &K, g0, ng, gc[on], &rows[on], on, &cs[j], 1, &O, P.best, P.arg);
+    else lanes_cand(&P, &K, g0, ng, gc[on], &rows[on], on, &cs[j], 0, &O, P.best, P.arg);
   }
   size_t at = ((size_t)k * 2 + (size_t)e) * (size_t)dp->N + (size_t)i0;
   for (int l = 0; l < i1 - i0; l++) {
@@ -777,6 +795,22 @@ static void fill_outside(hev_dp *dp, int k, int blo, int bhi) {
   }
 }
 
+#ifdef DP_VL
+/* The first grid point from which a charge (its next SOC at or above its
+ * point's, so its cell at or above the point's index less one: the
+ * coordinate's rounding) finds neither the boundary cell of row r nor an
+ * INF (or NaN) in its cell's two ends: the last such index + 2. */
+static int clear_from(const hev_dp *dp, const jrow *r) {
+  int last = r->cell;
+  for (int i = dp->N - 1; i > last; i--)
+    if (!(r->J[i] <= DBL_MAX)) {
+      last = i;
+      break;
+    }
+  return last + 2;
+}
+#endif
+
 /* Step k's grid points blo..bhi of both rows, E and R varying, thread t's
  * share (inside the parallel region; b: the step's boundaries): four
  * points at a time with dp->lanes (before the last step), else one (two
@@ -790,12 +824,13 @@ static void sweep_var(hev_dp *dp, int k, int t, int blo, int bhi, const double b
 #ifdef DP_VL
   if (dp->lanes && !rows[0].last) {
     int nbk = (nb + DP_BLOCK - 1) / DP_BLOCK; /* blocks per row (band) */
+    int clear[2] = {clear_from(dp, &rows[0]), clear_from(dp, &rows[1])};
     pts_at(dp, k, &dp->pts[t]);
 #pragma omp for schedule(static) nowait
     for (int q = 0; q < 2 * nbk; q++) {
       int e = q / nbk, i0 = blo + (q % nbk) * DP_BLOCK;
       int i1 = i0 + DP_BLOCK <= bhi ? i0 + DP_BLOCK : bhi + 1;
-      sweep_block_var(dp, k, e, i0, i1, b[e], rows, cs + e * dp->cmax, nc[e], &dp->pts[t]);
+      sweep_block_var(dp, k, e, i0, i1, b[e], rows, clear, cs + e * dp->cmax, nc[e], &dp->pts[t]);
     }
     return;
   }

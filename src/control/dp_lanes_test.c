@@ -4,9 +4,11 @@
  * point of every step before the last: sonata-hybrid on UDDS (its OCV table)
  * and a table problem that takes every branch (R zero on part of the
  * window, current, power and voltage limits, clamped and refused charges, a
- * duplicated candidate, two step lengths). The lanes' checks are skipped on
- * a processor without AVX2; the scalar fallback (HEVSIM_DP_SCALAR=1) is
- * checked everywhere: the same tables bit for bit as the run-time choice. */
+ * duplicated candidate, two step lengths) and one whose rows hold INF
+ * above their boundary (clear_from, also checked on its own). The lanes'
+ * checks are skipped on a processor without AVX2; the scalar fallback
+ * (HEVSIM_DP_SCALAR=1) is checked everywhere: the same tables bit for bit
+ * as the run-time choice. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -117,6 +119,14 @@ static void test_scalar_fallback(void **st) {
   hev_dp_free(chosen), hev_dp_free(scalar), hev_dp_free(zero);
 }
 
+/* p solved with o, on the lanes (the run-time choice on an AVX2 processor). */
+static hev_dp *lanes_solve(const hev_dp_problem *p, const hev_dp_options *o) {
+  hev_dp *dp;
+  HEV_CHECK_RC(hev_dp_solve(p, o, &dp, NULL), HEV_OK);
+  assert_true(dp->lanes);
+  return dp;
+}
+
 static void test_table(void **st) {
   (void)st;
   if (no_avx2()) skip();
@@ -143,9 +153,7 @@ static void test_table(void **st) {
   hev_dp_problem p = {.steps = K, .dt_s = dt, .first = first, .count = count, .ctrl = ctrl, .batt = b};
   hev_dp_options o = hev_dp_options_default();
   o.soc_points = 331, o.soc_initial = 0.55, o.soc_final_min = 0.5;
-  hev_dp *dp;
-  HEV_CHECK_RC(hev_dp_solve(&p, &o, &dp, NULL), HEV_OK);
-  assert_true(dp->lanes);
+  hev_dp *dp = lanes_solve(&p, &o);
   same_as_scalar(dp);
   hev_dp *sc;
   assert_int_equal(setenv("HEVSIM_DP_SCALAR", "1", 1), 0);
@@ -158,10 +166,73 @@ static void test_table(void **st) {
   free(ctrl);
 }
 
+/* Steps whose candidates are all charges that may not be clipped leave the
+ * top of their rows INF (the pack's room refuses them there), above the
+ * boundary: the lanes against best_cands there (a charge landing on such a
+ * row is swept without the INF tests only above its last INF: clear_from). */
+static void test_inf_rows(void **st) {
+  (void)st;
+  if (no_avx2()) skip();
+  enum { K = 61, C = 6 };
+  double dt[K];
+  int first[K], count[K];
+  hev_dp_ctrl *ctrl = malloc(K * C * sizeof *ctrl);
+  assert_non_null(ctrl);
+  for (int k = 0; k < K; k++) {
+    dt[k] = 1.0, first[k] = k * C, count[k] = C;
+    for (int j = 0; j < C; j++) {
+      int charge_only = k % 4 == 1;
+      double p = charge_only ? -(4100.0 + 1730.0 * j) : 2370.0 * (j - 2) + 13.0 * (k % 3);
+      ctrl[k * C + j] = (hev_dp_ctrl){.fuel_kg = 1e-4 * (j + 0.41) * (charge_only ? 1.7 : 0.6),
+                                      .batt_W = p, .start_W = 170.0, .engine_on = j % 2,
+                                      .clamp = !charge_only && j == 0};
+    }
+  }
+  hev_dp_battery b = {.q_As = 1900.0, .eta = 0.96, .soc_min = 0.3, .soc_max = 0.8,
+                      .i_chg_A = 47.0};
+  for (int j = 0; j < HEV_DP_NT; j++) {
+    double x = (double)j / (HEV_DP_NT - 1);
+    b.e_V[j] = 201.7 + 27.3 * x, b.r_ohm[j] = 0.29 + 0.17 * (1 - x);
+  }
+  hev_dp_problem p = {.steps = K, .dt_s = dt, .first = first, .count = count, .ctrl = ctrl, .batt = b};
+  hev_dp_options o = hev_dp_options_default();
+  o.soc_points = 211, o.soc_initial = 0.5, o.soc_final_min = 0.45;
+  hev_dp *dp = lanes_solve(&p, &o);
+  long inf_above = 0; /* INF above a row's boundary cell, where charges from below land */
+  for (int k = 1; k < dp->K; k++)
+    for (int e = 0; e < 2; e++) {
+      jrow r = row_of(dp, k, e);
+      for (int i = r.cell + 2; i < dp->N; i++) inf_above += r.J[i] == INF;
+    }
+  assert_true(inf_above > 100);
+  same_as_scalar(dp);
+  hev_dp_free(dp);
+  free(ctrl);
+}
+
+/* clear_from: a row's last INF or NaN above its boundary cell, + 2 (the
+ * boundary cell + 2 without one). */
+static void test_clear_from(void **st) {
+  (void)st;
+  if (no_avx2()) skip();
+  double J[9] = {INF, 0.4, 0.3, 0.2, 0.1, 0.05, 0.03, 0.02, 0.01};
+  hev_dp d = {.N = 9};
+  jrow r = {.J = J, .cell = 1};
+  assert_int_equal(clear_from(&d, &r), 3);
+  J[5] = INF;
+  assert_int_equal(clear_from(&d, &r), 7);
+  J[7] = NAN;
+  assert_int_equal(clear_from(&d, &r), 9);
+  r.cell = -1, J[5] = J[7] = 0.04;
+  assert_int_equal(clear_from(&d, &r), 2);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_sonata),
       cmocka_unit_test(test_table),
+      cmocka_unit_test(test_inf_rows),
+      cmocka_unit_test(test_clear_from),
       cmocka_unit_test(test_scalar_fallback),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
