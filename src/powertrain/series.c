@@ -79,15 +79,23 @@ static double mech_max(const series *s) {
   return lo;
 }
 
-/* Engine power giving bus power `target` (Illinois regula falsi). */
-static double mech_for_bus(const series *s, double target) {
+/* Engine power giving bus power `target` (Illinois regula falsi). When the
+ * answer is a point the search evaluated (|bus - target| < 1e-7), that
+ * point is left in *eo, *go and *have set (eg_point is pure: evaluating it
+ * again gives the same bits); else *have is 0 and *eo, *go are scratch. */
+static double mech_for_bus(const series *s, double target, hev_engine_op *eo, hev_motor_op *go,
+                           int *have) {
   double a = 0.0, b = s->p_mech_max_W, fa = s->eg_zero_W - target, fb = s->eg_max_W - target;
+  *have = 0;
   if (fa >= 0.0) return a;
   if (fb <= 0.0) return b;
   int side = 0;
   for (int i = 0; i < 60 && b - a > 1e-6; i++) {
-    double c = b - fb * (b - a) / (fb - fa), fc = eg_bus_W(s, c) - target;
-    if (fabs(fc) < 1e-7) return c;
+    double c = b - fb * (b - a) / (fb - fa), fc = eg_point(s, c, eo, go) - target;
+    if (fabs(fc) < 1e-7) {
+      *have = 1;
+      return c;
+    }
     if ((fc > 0) == (fb > 0)) {
       b = c, fb = fc;
       if (side == -1) fa *= 0.5;
@@ -101,10 +109,13 @@ static double mech_for_bus(const series *s, double target) {
   return 0.5 * (a + b);
 }
 
-/* The engine-generator's point delivering bus power target (memo above). */
+/* The engine-generator's point delivering bus power target (memo above;
+ * the search's last point when it is the answer). */
 static void eg_for_bus(series *s, double target, hev_engine_op *eo, hev_motor_op *go) {
   if (!(target == s->memo_bus_W)) {
-    eg_point(s, mech_for_bus(s, target), &s->memo_eo, &s->memo_go);
+    int have;
+    double p = mech_for_bus(s, target, &s->memo_eo, &s->memo_go, &have);
+    if (!have) eg_point(s, p, &s->memo_eo, &s->memo_go);
     s->memo_bus_W = target;
   }
   *eo = s->memo_eo;

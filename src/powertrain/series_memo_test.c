@@ -1,7 +1,8 @@
 /* The series hybrid's engine-generator point for a bus power (series.c
  * eg_for_bus: the last request's point kept, the regula falsi's end values
  * taken once at creation) against the reference, the whole search run on
- * each request: the same bits for repeated, alternating and new requests,
+ * each request (eg_for_bus keeps the search's last point when that is the
+ * answer): the same bits for repeated, alternating and new requests,
  * and the end values equal to the engine-generator at 0 and at its maximum. */
 #include "core/testutil.h"
 
@@ -63,6 +64,24 @@ static void test_memo_matches_reference(void **state) {
     same(go.loss_W, rg.loss_W, "generator loss", targets[i]);
     assert_int_equal(go.clipped, rg.clipped);
   }
+  /* 301 new requests over the whole range (and beyond): the search's kept
+     point is the point of its answer, bit for bit */
+  int kept = 0;
+  for (int i = 0; i <= 300; i++) {
+    double target = s->eg_zero_W - 731.3 + (1.07 * s->eg_max_W - s->eg_zero_W + 731.3) * i / 300.0;
+    hev_engine_op eo, ro;
+    hev_motor_op go, rg;
+    int have;
+    double pw = mech_for_bus(s, target, &eo, &go, &have);
+    eg_for_bus(s, target, &ro, &rg);
+    same(pw, ref_mech_for_bus(s, target), "engine power", target);
+    if (have) kept++, same(eo.fuel_W, ro.fuel_W, "kept fuel power", target),
+              same(go.elec_W, rg.elec_W, "kept generator power", target);
+    eg_point(s, pw, &ro, &rg);
+    same(eo.fuel_W * have, ro.fuel_W * have, "answer's fuel power", target);
+    same(go.elec_W * have, rg.elec_W * have, "answer's generator power", target);
+  }
+  assert_true(kept > 100);
   series_destroy(s);
   free(v);
 }
@@ -93,7 +112,10 @@ static void test_falsi_vs_gsl(void **state) {
   const double shares[] = {0.0213, 0.1379, 0.4441, 0.6917, 0.9383};
   for (int i = 0; i < 5; i++) {
     struct bus_gap g = {s, s->eg_zero_W + shares[i] * (s->eg_max_W - s->eg_zero_W)};
-    double root, hand = mech_for_bus(s, g.target);
+    hev_engine_op eo;
+    hev_motor_op go;
+    int have;
+    double root, hand = mech_for_bus(s, g.target, &eo, &go, &have);
     HEV_CHECK_RC(hev_root_brent(bus_gap_fn, &g, 0.0, s->p_mech_max_W, 1e-14, &root, NULL, NULL), HEV_OK);
     if (!(fabs(hand - root) <= 1e-6 || fabs(bus_gap_fn(hand, &g)) <= 1e-7))
       fail_msg("bus %.9g W: regula falsi %.12g W, GSL Brent %.12g W", g.target, hand, root);
