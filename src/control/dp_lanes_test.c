@@ -228,6 +228,9 @@ static void test_clear_from(void **st) {
 }
 
 int main(void) {
+  /* The tests choose the sweep themselves: a HEVSIM_DP_SCALAR left in the
+   * caller's environment (e.g. from a valgrind run) must not pick it. */
+  unsetenv("HEVSIM_DP_SCALAR");
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_sonata),
       cmocka_unit_test(test_table),
