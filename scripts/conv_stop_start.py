@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Stop-start on the conventional cars that had it, bounded without a model
-change: 'hevsim validate --json' as it is and with --set
-Conv:control.stop_start=true (the engine off at every stop, cold or warm,
-A/C or not: the key has no conditions), mixed per configuration by
-scripts/conv_mix.py. Prints docs/validation.md's conv-stop-start block
-(FTP75 per car, then the class with each mix); --check compares it with the
-block in docs/validation.md, --write replaces it there.
+"""Stop-start on the conventional cars whose makers fit it (validate_map.c
+stop_start_of; the test procedures keep the engine running at a stop until
+the coolant is at the thermostat and while the cabin climate runs,
+procedure_run.c stop_start_hold): 'hevsim validate --json' as it is, with
+--set Conv:control.stop_start=false (none) and with
+--set Conv:control.stop_start=true (every conventional car). Prints
+docs/validation.md's conv-stop-start block (FTP75 and US06 per car, the class
+in each case); --check compares it with the block in docs/validation.md,
+--write replaces it there.
 
 usage: python3 scripts/conv_stop_start.py BUILD_DIR [--check | --write]
 """
@@ -33,7 +35,7 @@ SOURCED = (
      "Porsche 991 service information 2012: standard on all 911 Carrera"),
     ("CONV_2015_FORD_F150_2.7_6AT", "Edmunds 2015 F-150 2.7 long-term test; autoguide.com 2016"),
 )
-# Fitted as an option, or no stored page for the model year: left out.
+# Fitted as an option, or no stored page for the model year: not derived.
 UNSOURCED = ("CONV_2015_FORD_EDGE_2.0_6AT", "CONV_2014_MERCEDES_C350_3.5_7AT")
 
 
@@ -45,31 +47,31 @@ def validate(build, extra):
     return json.loads(out)
 
 
-def ftp(j, cid):
-    return [r for r in j["rows"] if r["id"] == cid and r["cycle"] == "FTP75"][0]
+def row(j, cid, cycle):
+    r = [r for r in j["rows"] if r["id"] == cid and r["cycle"] == cycle]
+    return "%+.1f %%" % (100 * r[0]["error"]) if r and r[0]["compared"] else "-"
 
 
-def block(base, ss):
-    ids = [c for c, _ in SOURCED]
-    warm = conv_mix.mixed(base, ss, set(ids), True)
+def block(now, off, every):
     lines = ["Produced by `python3 scripts/conv_stop_start.py build` from `hevsim validate --json` "
-             "and the same with `--set Conv:control.stop_start=true` (engine off at every stop).",
-             "", "| configuration | stop-start fitted (source) | FTP75 now | stop-start in bags 2-3 "
-             "| in every bag |", "|---|---|---|---|---|"]
+             "as it is, with `--set Conv:control.stop_start=false` and with "
+             "`--set Conv:control.stop_start=true`.",
+             "", "| configuration | stop-start fitted (source) | FTP75 without | FTP75 now "
+             "| US06 without | US06 now |", "|---|---|---|---|---|---|"]
     for cid, src in SOURCED:
-        a, w, s = ftp(base, cid), ftp(warm, cid), ftp(ss, cid)
-        lines.append("| %s | %s | %+.1f %% | %+.1f %% | %+.1f %% |" % (
-            cid, src, 100 * a["error"], 100 * w["error"], 100 * s["error"]))
+        lines.append("| %s | %s | %s | %s | %s | %s |" % (
+            cid, src, row(off, cid, "FTP75"), row(now, cid, "FTP75"), row(off, cid, "US06"),
+            row(now, cid, "US06")))
     for cid in UNSOURCED:
-        a, s = ftp(base, cid), ftp(ss, cid)
-        lines.append("| %s | not counted (optional, or no page of the model year) | %+.1f %% | - "
-                     "| %+.1f %% |" % (cid, 100 * a["error"], 100 * s["error"]))
+        lines.append("| %s | not derived (an option, or no page of the model year); with it: "
+                     "FTP75 %s | %s | %s | %s | %s |" % (
+                         cid, row(every, cid, "FTP75"), row(off, cid, "FTP75"),
+                         row(now, cid, "FTP75"), row(off, cid, "US06"), row(now, cid, "US06")))
     lines += ["", "Conv class (median / mean of all rows and of FTP75, halves A and B of "
               "scripts/conv_halves.py):", "", "```",
-              conv_mix.line(base, "now:", "Conv"),
-              conv_mix.line(warm, "the six, bags 2-3:", "Conv"),
-              conv_mix.line(conv_mix.mixed(base, ss, set(ids), False), "the six, every row:", "Conv"),
-              conv_mix.line(ss, "every car, every row:", "Conv"), "```"]
+              conv_mix.line(off, "without stop-start:", "Conv"),
+              conv_mix.line(now, "now (the six):", "Conv"),
+              conv_mix.line(every, "every conventional car:", "Conv"), "```"]
     return "\n".join(lines) + "\n"
 
 
@@ -77,7 +79,8 @@ def main(argv):
     if len(argv) < 2 or (len(argv) > 2 and argv[2] not in ("--check", "--write")):
         sys.exit(__doc__.strip().splitlines()[-1])
     build = argv[1]
-    text = block(validate(build, []), validate(build, ["--set", "Conv:control.stop_start=true"]))
+    text = block(validate(build, []), validate(build, ["--set", "Conv:control.stop_start=false"]),
+                 validate(build, ["--set", "Conv:control.stop_start=true"]))
     if len(argv) == 2:
         sys.stdout.write(text)
         return

@@ -401,23 +401,90 @@ for word in ("no", "maybe"):
         for r in rows:
             w.writerow(dict(r, cylinder_deactivation=word))
 EOF
-"$hevsim" validate --vehicles "$tmp/cd_no.csv" --results data/validation/results.csv --json > "$tmp/jcd" 2>/dev/null &&
-python3 -c "
+# moved.py BASE.json TRIAL.json IDS UP [SAME]: the compared rows that differ
+# between the runs are exactly the configurations IDS (comma-separated), whose
+# rows of the cycles UP (comma-separated, or all) burn more in TRIAL and of
+# SAME the same.
+cat > "$tmp/moved.py" <<'PY'
 import json, sys
-a, b = ({(r['id'], r['cycle']): r for r in json.load(open(p))['rows']} for p in sys.argv[1:])
-moved = sorted({k[0] for k in a if a[k]['compared'] and a[k]['simulated'] != b[k]['simulated']})
-assert moved == ['CONV_2014_CHEVROLET_TAHOE_5.3_6AT', 'CONV_2014_HONDA_ACCORD_3.5_6AT',
-                 'CONV_2015_CHEVROLET_SILVERADO_5.3_6AT'], moved
-assert all(a[k]['simulated'] < b[k]['simulated'] for k in a if k[0] in moved and a[k]['compared'])
-" "$tmp/jc" "$tmp/jcd"
+a, b = ({(r["id"], r["cycle"]): r for r in json.load(open(p))["rows"]} for p in sys.argv[1:3])
+ids, up = sys.argv[3].split(","), sys.argv[4].split(",")
+same = sys.argv[5].split(",") if len(sys.argv) > 5 else []
+moved = sorted({k[0] for k in a if a[k]["compared"] and a[k]["simulated"] != b[k]["simulated"]})
+assert moved == sorted(ids), moved
+rows = [k for k in a if k[0] in ids and a[k]["compared"]]
+assert all(a[k]["simulated"] < b[k]["simulated"] for k in rows if up == ["all"] or k[1] in up)
+assert all(a[k]["simulated"] == b[k]["simulated"] for k in rows if k[1] in same)
+PY
+"$hevsim" validate --vehicles "$tmp/cd_no.csv" --results data/validation/results.csv --json > "$tmp/jcd" 2>/dev/null &&
+python3 "$tmp/moved.py" "$tmp/jc" "$tmp/jcd" CONV_2014_CHEVROLET_TAHOE_5.3_6AT,CONV_2014_HONDA_ACCORD_3.5_6AT,CONV_2015_CHEVROLET_SILVERADO_5.3_6AT all
 check "cylinder deactivation derived for the GM V8s and the Honda V6 only; a column of 'no' turns it off" $?
-"$hevsim" validate --vehicles "$tmp/cd_maybe.csv" --results data/validation/results.csv > /dev/null 2> "$tmp/err"
-grep -q "column cylinder_deactivation: 'maybe'" "$tmp/err"
-check "cylinder_deactivation 'maybe' is reported naming the column" $?
+# refused CSV TEXT DESCRIPTION: validate on CSV says TEXT on stderr.
+refused() {
+  "$hevsim" validate --vehicles "$1" --results data/validation/results.csv > /dev/null 2> "$tmp/err"
+  grep -q "$2" "$tmp/err"
+  check "$3" $?
+}
+refused "$tmp/cd_maybe.csv" "column cylinder_deactivation: 'maybe'" \
+  "cylinder_deactivation 'maybe' is reported naming the column"
 "$hevsim" vehicles new conventional "$@" --set ratings.cylinder_deactivation=true > "$tmp/cd.yaml" &&
   grep -q '^  deactivation_share: 0.5' "$tmp/cd.yaml" && grep -q '^# engine.deactivation_share: ' "$tmp/cd.yaml" &&
   "$hevsim" run "$tmp/cd.yaml" --cycle udds > /dev/null
 check "vehicles new --set ratings.cylinder_deactivation=true: engine.deactivation_share 0.5 with its rule, runs" $?
+
+# Stop-start: without a stop_start column it is derived for conventional cars
+# from the makers' published fitment (BMW, the Mercedes GL- and M-Class, the
+# Porsche 911, the F-150 2.7 L EcoBoost): on data/validation exactly six
+# configurations, which a column of "no" moves up (more fuel on FTP75) and
+# nothing else; another word, or the column on a hybrid, is refused naming it.
+python3 - data/validation/vehicles.csv "$tmp" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1], newline="")))
+for name, word, cls in (("no", "no", "Conv"), ("maybe", "maybe", "Conv"), ("hev", "yes", "HEV")):
+    with open("%s/ss_%s.csv" % (sys.argv[2], name), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]) + ["stop_start"], lineterminator="\n")
+        w.writeheader()
+        for r in rows:
+            w.writerow(dict(r, stop_start=word if r["powertrain"] == cls else ""))
+PY
+"$hevsim" validate --vehicles "$tmp/ss_no.csv" --results data/validation/results.csv --json > "$tmp/jss" 2>/dev/null &&
+python3 "$tmp/moved.py" "$tmp/jc" "$tmp/jss" CONV_2014_BMW_320I_2.0_8AT,CONV_2014_MERCEDES_GL550_4.7_7AT,CONV_2014_PORSCHE_911_CARRERA_3.4_7AM,CONV_2015_BMW_X5_35D_3.0_8AT,CONV_2015_FORD_F150_2.7_6AT,CONV_2015_MERCEDES_ML250_BLUETEC_2.1_7AT FTP75 SC03
+check "stop-start derived for six configurations only; a column of 'no' turns it off (FTP75 up, SC03 unchanged)" $?
+refused "$tmp/ss_maybe.csv" "column stop_start: 'maybe'" "stop_start 'maybe' is reported naming the column"
+refused "$tmp/ss_hev.csv" "column stop_start: 'yes' given for a row that is not conventional" \
+  "stop_start on a hybrid row is refused naming the column"
+# The test procedures keep the engine running at a stop until it is warm and
+# while the cabin climate runs: on the Mazda3 file, with stop-start, bag 1
+# (the coolant below the thermostat to its end) and the whole SC03 (A/C on)
+# burn exactly what they burn without it; bag 2 (warm from its middle) less;
+# hevsim run (no procedure, no conditions) less on the UDDS.
+"$hevsim" vehicles new conventional "$@" --set ratings.stop_start=true > "$tmp/ss.yaml" &&
+  grep -q '^  stop_start: true' "$tmp/ss.yaml" && grep -q '^# control.stop_start: ' "$tmp/ss.yaml" &&
+  for p in ftp75 sc03; do
+    "$hevsim" test $p "$tmp/m3.yaml" --json > "$tmp/p0_$p.json" &&
+      "$hevsim" test $p "$tmp/ss.yaml" --json > "$tmp/p1_$p.json" || exit 1
+  done &&
+  "$hevsim" run "$tmp/m3.yaml" --cycle udds --json > "$tmp/r0.json" &&
+  "$hevsim" run "$tmp/ss.yaml" --cycle udds --json > "$tmp/r1.json" &&
+  python3 - "$tmp" <<'PY'
+import json, sys
+t = sys.argv[1]
+f = lambda n: json.load(open("%s/%s.json" % (t, n)))
+ph = lambda j: {p["name"]: p for p in j["phases"]}
+a, b = ph(f("p0_ftp75")), ph(f("p1_ftp75"))
+assert b["bag1"]["engine_C_end"] < 89.0, b["bag1"]["engine_C_end"]
+assert b["bag1"]["fuel_gal"] == a["bag1"]["fuel_gal"], (a["bag1"]["fuel_gal"], b["bag1"]["fuel_gal"])
+assert b["bag2"]["fuel_gal"] < 0.99 * a["bag2"]["fuel_gal"], (a["bag2"]["fuel_gal"], b["bag2"]["fuel_gal"])
+assert b["bag2"]["engine_starts"] > 0 and a["bag2"]["engine_starts"] == 0
+s0, s1 = f("p0_sc03"), f("p1_sc03")
+assert s1["sc03_mpg"] == s0["sc03_mpg"], (s0["sc03_mpg"], s1["sc03_mpg"])
+assert f("r1")["fuel_kg"] < 0.97 * f("r0")["fuel_kg"]
+PY
+check "stop-start in the procedures: bag 1 and SC03 as without it, bag 2 and hevsim run less" $?
+"$hevsim" vehicles new bev --set ratings.mass_kg=1500 --set ratings.motor_power_kW=80 \
+  --set ratings.stop_start=true > /dev/null 2> "$tmp/err"
+[ $? -eq 2 ] && grep -q 'ratings.stop_start' "$tmp/err"
+check "ratings.stop_start on a BEV is refused naming it" $?
 
 # SC03 rows run the SC03 procedure: a one-car excerpt of data/validation (the
 # 2015 GTI with a DCT, its SC03 test); the row's compressor power is the cabin

@@ -73,6 +73,7 @@ typedef struct hev_ratings {
   int cylinder_deactivation; /* 1: half the cylinders shut off at light load (si engines) */
   int motor_axle;            /* hybrids: hev_ratings_motor_axle, the axle the machine brakes */
   int torque_converter;      /* parallel p2 with an automatic: a converter behind the motor */
+  int stop_start;            /* conventional: the engine stops at rest once warm (control.stop_start) */
   int cold_gearbox;          /* parallel, stepped gearbox: thermal.gearbox_model (conventional: always) */
   unsigned char given[32];   /* keys hev_ratings_set gave (index in hev_ratings_schema) */
 } hev_ratings;

@@ -47,6 +47,7 @@ typedef struct proc_ctx {
   int trace_failed;      /* out of memory while recording */
   double cat_heat_left_s; /* hybrids: catalyst heating still to run after this key-on */
   hev_control_hook cat_hook; /* holds the engine off (no load) while it heats the catalyst */
+  hev_control_hook ss_hook;  /* conventional stop-start: keeps the engine on at a stop (cold, A/C) */
   /* Charge-depleting tests (cd-udds, cd-hwfet): a plug-in's engine starts
      only when the controller needs it, so the hybrids' key-on cold-start
      stages (catalyst heating, warm-up hold) wait for its first start

@@ -197,6 +197,26 @@ static int cat_heat_choose(void *ctx, const hev_powertrain_ops *ops, void *pt, c
   return 0;
 }
 
+/* A conventional car's stop-start (control.stop_start) in the test
+ * procedures, with its makers' conditions: when the car comes to rest the
+ * engine stops only once it is at its operating temperature (the coolant at
+ * the thermostat, within 1 K), and it keeps running, or starts again, while
+ * the cabin climate runs (the A/C's belt compressor, the heater's coolant).
+ * Mercedes-Benz owner's manuals (2015 GL- and M-Class): the engine is
+ * switched off only if "the engine is at normal operating temperature" and
+ * "the set temperature for the vehicle interior has been reached", and
+ * started again if the interior temperature "deviates from the set range";
+ * BMW (bmwusa.com, 2014 528i): "an engine at the ideal operating
+ * temperature". Once stopped warm, the engine stays off to the stop's end. */
+static int stop_start_hold(void *ctx, const hev_powertrain_ops *ops, void *pt, const hev_demand *d,
+                           double soc, int engine_on, hev_control *u) {
+  const proc_ctx *c = ctx;
+  (void)ops, (void)pt, (void)d, (void)soc;
+  int cold = c->model.p.engine_model && c->th.engine_K < c->model.p.thermostat_K - 1.0;
+  *u = (hev_control){.engine_on = c->climate_W > 0 || (engine_on && cold), .gear = 0, .u_W = 0.0};
+  return 0;
+}
+
 /* A hybrid heating its cabin below thermal.hybrid_heat_ambient_K holds the
  * engine on for heat while the cabin is below its set point and the coolant
  * below the heater core's full capacity (the Volt's "engine running due to
@@ -361,7 +381,10 @@ static int segment_pass(proc_ctx *c, const hev_cycle *cy, int nph, const double 
                            ? hev_thermal_catalyst_heating_s(&c->model, &c->th)
                            : 0.0;
   c->cat_hook = (hev_control_hook){.choose = cat_heat_choose, .ctx = c};
+  c->ss_hook = (hev_control_hook){.choose = stop_start_hold, .ctx = c};
   if (c->cat_heat_left_s > 0) hev_sim_set_control_hook(sim, &c->cat_hook);
+  else if (!c->has_battery && c->has_engine && v->control.stop_start)
+    hev_sim_set_control_hook(sim, &c->ss_hook);
   hev_summary start;
   double soc_start = c->soc, t_prev = cy->time_s[0], t_last = t_prev;
   int k = 0, idx = 0;

@@ -589,6 +589,17 @@ static double tc_drive(conv *c, const hev_demand *d, int g, hev_engine_op *op, d
   return w_e;
 }
 
+extern const hev_powertrain_ops hev_pt_conventional;
+
+/* Stop-start at rest: the engine stops unless a control hook (a test
+ * procedure's stop-start conditions, procedure_run.c) keeps it running. */
+static int engine_kept_on(conv *c, const hev_demand *d) {
+  hev_control u = {.engine_on = 0};
+  return d->hook &&
+         !d->hook->choose(d->hook->ctx, &hev_pt_conventional, c, d, 0.0, c->engine_on, &u) &&
+         u.engine_on;
+}
+
 /* The step into *o; clear: zero *o first (ops->step). Without (step_kept,
  * the engine always on) every return HEV_OK writes the same fields (book,
  * book_aux with the engine on, engine_start, mode) and HEV_ELIMIT returns
@@ -603,7 +614,7 @@ static inline __attribute__((always_inline)) int conv_step_rec(conv *c, const he
   c->time_in_gear_s = g == c->gear ? c->time_in_gear_s + d->dt_s : d->dt_s;
   c->gear = g;
   int was_on = c->engine_on;
-  c->engine_on = moving || !c->ctl.stop_start;
+  c->engine_on = moving || !c->ctl.stop_start || engine_kept_on(c, d);
   o->engine_start = c->engine_on && !was_on;
   hev_engine_op op;
   double t_in, slip_W, t_alt, w_e, t_j = 0.0;

@@ -80,6 +80,9 @@ static const hev_param ratings_params[] = {
      .unit = "", .help = "parallel with a stepped gearbox: the cold transmission in the test "
      "procedures (thermal.gearbox_model, CO2MPAS's cold losses below 80 C), as every "
      "conventional car's stepped gearbox has it; off in the hybrids' recipe (docs/validation.md)"},
+    {.key = "stop_start", .type = HEV_P_BOOL, .offset = OFF(stop_start), .def = 0, .unit = "",
+     .help = "conventional: the engine stops at rest (control.stop_start; the test procedures "
+             "keep it running until warm and with the cabin climate on)"},
 };
 #undef REAL
 #undef OFF
@@ -158,6 +161,8 @@ static const char *ratings_reads(const hev_ratings *r, const char *k) {
                                      r->transmission != HEV_TRANS_MANUAL)))
     return "the architecture is parallel with a stepped transmission (at, dct or manual; a "
            "conventional car's stepped gearbox has it by rule)";
+  if (IS("stop_start") && arch != HEV_ARCH_CONVENTIONAL)
+    return "the architecture is conventional (a hybrid's engine stops by its own control)";
   if (IS("cylinder_deactivation") &&
       (arch == HEV_ARCH_BEV || arch == HEV_ARCH_POWERSPLIT ||
        r->engine_tech == HEV_TECH_ATKINSON || r->engine_tech == HEV_TECH_DIESEL))

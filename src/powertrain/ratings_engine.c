@@ -510,5 +510,12 @@ int hev__derive_conventional(const hev_ratings *r, hev_vehicle_params *v, hev_ru
                          "at, dct, cvt or manual, not fixed");
   int rc = hev__derive_engine(r, v, n, e);
   if (!rc) rc = hev__derive_gearbox(r, v, n, e);
+  if (!rc && r->stop_start) {
+    v->present[HEV_SEC_CONTROL] = 1;
+    v->control.stop_start = 1;
+    hev__rule(n, "control.stop_start", "true with ratings.stop_start: the engine stops at rest; "
+              "the test procedures keep it running until warm and with the cabin climate on "
+              "(makers' conditions)");
+  }
   return rc;
 }

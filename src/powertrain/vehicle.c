@@ -52,7 +52,8 @@ static const hev_param control_params[] = {
      .min = 0, .max = 50, .def = 5, .unit = "km/h",
      .help = "regeneration fades linearly to zero below this speed"},
     {.key = "stop_start", .type = HEV_P_BOOL, .offset = offsetof(hev_control_params, stop_start),
-     .def = 0, .unit = "", .help = "engine off at rest (conventional)"},
+     .def = 0, .unit = "", .help = "engine off at rest (conventional); the test procedures keep it "
+     "running at a stop until warm (coolant at the thermostat) and with the cabin climate on"},
 };
 static const hev_schema control_schema = {"control", control_params, 3};
 
