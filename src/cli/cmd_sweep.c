@@ -54,7 +54,11 @@ const cli_command cli_cmd_sweep = {
     "electric_Wh_per_km, soc_final, trace_miss_max_kmh, energy terms (*_J, loss_*_J),\n"
     "..., status ('ok' or 'failed') and reason. Table 'meta' holds the arguments.\n"
     "MPI: mpirun -n N hevsim-mpi sweep ... splits the runs across ranks; rank 0\n"
-    "writes the database.\n",
+    "writes the database.\n"
+    "A simple battery-electric vehicle swept over body keys (not wheel_radius_m),\n"
+    "aux.power_kW or battery.capacity_Ah runs 8 design points at a time in SIMD\n"
+    "lanes (AVX2 when the processor has it), the same rows as one at a time;\n"
+    "HEVSIM_SWEEP_SCALAR=1 runs them one at a time (docs/sweeps.md).\n",
     1, 1, "VEHICLE", CLI_FILE};
 
 typedef struct sweep_args {
