@@ -670,6 +670,14 @@ want = {"PHEV_2014_MCLAREN_P1_3.8_7AT": ["trans_code 'A' -> a DCT (McLaren P1", 
         "PHEV_2014_BMW_I8_1.5_6AT": ["drive '4-Wheel Drive' -> motor axle front (BMW i8"],
         "PHEV_2017_VOLVO_XC90_T8_8AT_RLA": ["drive 'All Wheel Drive' -> motor axle rear (Volvo T8"],
         "PHEV_2017_VOLVO_XC90_T8_8AT_RLB": ["drive 'All Wheel Drive' -> motor axle rear (Volvo T8"]}
+# conventional equipment from the makers' fitment where the optional column is empty
+ss = "stop_start (empty) -> yes (standard on this model"
+cd = "cylinder_deactivation (empty) -> yes (the maker's published fitment"
+for i in ["CONV_2014_BMW_320I_2.0_8AT", "CONV_2015_BMW_X5_35D_3.0_8AT", "CONV_2015_MERCEDES_ML250_BLUETEC_2.1_7AT",
+          "CONV_2014_MERCEDES_GL550_4.7_7AT", "CONV_2014_PORSCHE_911_CARRERA_3.4_7AM", "CONV_2015_FORD_F150_2.7_6AT"]:
+    want[i] = [ss]
+for i in ["CONV_2014_CHEVROLET_TAHOE_5.3_6AT", "CONV_2015_CHEVROLET_SILVERADO_5.3_6AT", "CONV_2014_HONDA_ACCORD_3.5_6AT"]:
+    want[i] = [cd]
 seen = set()
 for r in rows:
     facts = want.get(r["id"])
@@ -697,6 +705,6 @@ PY
 "$hevsim" validate --vehicles "$tmp/lay.csv" --results data/validation/results.csv > "$tmp/lay.txt" 2> /dev/null &&
 grep "MCLAREN_P1.*FTP75" "$tmp/lay.txt" | grep -q "trans_code 'A' -> a DCT" &&
 ! grep "MCLAREN_P1" "$tmp/lay.txt" | grep -q "hybrid_layout (empty)"
-check "validate: a column replaced by a maker's fact is named in every row's note of that configuration (transmission, motor axle, P1 layout), no other row's" $?
+check "validate: a column replaced by a maker's fact is named in every row's note of that configuration (transmission, motor axle, P1 layout, a conventional car's stop-start and cylinder deactivation), no other row's" $?
 
 echo "1..$n"

@@ -383,8 +383,26 @@ static int find_cols(const val_table *t, const char *path, cols *c, hev_err *e) 
   return HEV_OK;
 }
 
+/* A conventional row's equipment taken from its maker's published fitment
+ * where its optional column is empty (validate_map.c deactivation_of,
+ * stop_start_of), appended to facts for the rows' notes. */
+static void derived_facts(const val_table *vt, int i, const hev_ratings *rat, char *facts,
+                          size_t nf) {
+  static const struct { const char *column, *what; } f[] = {
+      {"cylinder_deactivation", "yes (the maker's published fitment: validate_map.c deactivation_of)"},
+      {"stop_start", "yes (standard on this model: validate_map.c stop_start_of)"}};
+  const int on[] = {rat->cylinder_deactivation, rat->stop_start};
+  for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
+    int col = hev__val_col(vt, f[k].column);
+    size_t len = strlen(facts);
+    if (on[k] && (col < 0 || !*hev__val_cell(vt, i, col)) && len < nf)
+      snprintf(facts + len, nf - len, "%s%s (empty) -> %s", len ? "; " : "", f[k].column, f[k].what);
+  }
+}
+
 /* One vehicles.csv row through the ratings path; facts: the columns a
- * maker's description replaced (hev_val_row_facts), for the rows' notes. */
+ * maker's description replaced (hev_val_row_facts, derived_facts), for the
+ * rows' notes. */
 static int build_row(const val_table *vt, int i, const val_table *rt, const cols *c, int *cls,
                      hev_vehicle_params *v, char *facts, size_t nf, hev_err *e) {
   const char *vals[256];
@@ -394,6 +412,7 @@ static int build_row(const val_table *vt, int i, const val_table *rt, const cols
   hev_val_row_facts((const char *const *)vt->cell, vals, vt->ncol, facts, nf);
   int rc = hev_val_ratings_from_row((const char *const *)vt->cell, vals, vt->ncol,
                                     is_diesel(rt, c, id), &rat, cls, e);
+  if (!rc && *cls == HEV_VAL_CONV) derived_facts(vt, i, &rat, facts, nf);
   if (!rc) rc = hev_ratings_derive(&rat, id, v, NULL, e);
   return rc;
 }
