@@ -526,6 +526,18 @@ check "hybrid_layout 'planetary' is refused naming the column" $?
 grep -q "column hybrid_layout: 'p2' given for a Conv row" "$tmp/err"
 check "hybrid_layout on a conventional row is refused" $?
 
+# A row the file cannot build: named (file, line, column) on stderr, every
+# other row still compared and written, and the exit status 1 (a bad file).
+{ head -1 $v/vehicles.csv | sed 's/$/,stop_start/'; sed -n 2p $v/vehicles.csv | sed 's/$/,maybe/'
+  sed -n 3p $v/vehicles.csv | sed 's/$/,/'; } > "$tmp/ssb.csv"
+"$hevsim" validate --vehicles "$tmp/ssb.csv" --results $v/results.csv > "$tmp/ssb.txt" 2> "$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && grep -q "ssb.csv:2: column stop_start: 'maybe' (expected yes, no or empty)" "$tmp/err" &&
+grep -q "validate: 2 rows of .*ssb.csv not built or not run" "$tmp/err" &&
+[ "$(grep -c "not built: " "$tmp/ssb.txt")" -ge 1 ] &&
+grep "^$(sed -n 3p $v/vehicles.csv | cut -d, -f1) " "$tmp/ssb.txt" | grep -vq "not built"
+check "a row the file cannot build is named, the others still compared, and validate exits 1 (got $rc)" $?
+
 # The McLaren P1 (the motor mounted directly onto the engine, McLaren) is
 # derived p1 from its make and model: its HWFET row is the one the column
 # hybrid_layout p1 gives, and not the P2's (hybrid_layout p2).

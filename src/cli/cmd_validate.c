@@ -74,7 +74,8 @@ const cli_command cli_cmd_validate = {
     "its measurements contradict: all its rows are listed and compared but\n"
     "left out of the statistics (JSON excluded; the summary's n_excluded and\n"
     "median/mean with them, median_abs_error_all_rows, mean_error_all_rows).\n"
-    "Exit 1 if a file cannot be read.\n"
+    "Exit 1 if a file cannot be read, or (after writing every row) if a row\n"
+    "cannot be built from its cells or fails to run (named on stderr).\n"
     "\n"
     "--set changes the derived vehicles as 'hevsim run --set' changes a file\n"
     "(a calibration study: --set BEV:gearbox.efficiency=0.98); a key that a\n"
@@ -111,8 +112,10 @@ static int parse(int argc, char **argv, args *a) {
 }
 
 /* Rows that miss the trace by more than 2 mph, or that were not compared
- * (other than a PHEV's charge-depleting tests, listed only). */
-static void warn_misses(hev_run *r) {
+ * (other than a PHEV's charge-depleting tests, listed only); returns how
+ * many rows could not be built from the file or failed to run. */
+static int warn_misses(hev_run *r) {
+  int bad = 0;
   char key[64];
   for (int i = 0;; i++) {
     snprintf(key, sizeof key, "rows.%d.id", i);
@@ -136,7 +139,9 @@ static void warn_misses(hev_run *r) {
       fprintf(stderr, "hevsim: warning: %s %s misses the trace by %.1f mph\n", id, cycle, miss);
     else if (!ok && strncmp(note ? note : "", "charge-depleting", 16))
       fprintf(stderr, "hevsim: warning: %s %s not compared: %s\n", id, cycle, note ? note : "");
+    bad += !ok && note && (!strncmp(note, "not built", 9) || !strncmp(note, "run failed", 10));
   }
+  return bad;
 }
 
 static int validate(const args *a, hev_run *r) {
@@ -146,9 +151,15 @@ static int validate(const args *a, hev_run *r) {
   if (!rc && a->plot && hev_run_figures_available(r)) rc = cli_api_failed(CLI_FAIL, hev_run_errmsg(r));
   if (!rc && hev_run_validate(r, a->vehicles, a->results)) rc = cli_api_failed(CLI_FAIL, hev_run_errmsg(r));
   if (rc) return rc;
-  warn_misses(r);
+  int bad = warn_misses(r);
   rc = cli_api_outputs(r, a->out, a->plot);
-  return rc ? rc : cli_api_print(r, a->json);
+  if (!rc) rc = cli_api_print(r, a->json);
+  /* every row is still written; a row the file could not build or run is a
+     failed input (exit 1), said after the results */
+  if (!rc && bad)
+    rc = cli_error(CLI_FAIL, "validate: %d row%s of %s not built or not run (see the warnings "
+                   "above and the rows' notes)", bad, bad == 1 ? "" : "s", a->vehicles);
+  return rc;
 }
 
 int cmd_validate(int argc, char **argv) {
